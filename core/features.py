@@ -1,0 +1,109 @@
+"""Joint rotations -> continuous feature rows (step 1 of the paper).
+
+The paper segments on joint rotations, one row per frame.  Raw Euler angles
+are not continuous: CMU files wrap at +-180 degrees and some joints flip by
+nearly 180 degrees between frames, which per-channel unwrapping cannot undo.
+Unit quaternions with sign continuity are continuous through both, so
+``"quaternion"`` is the default representation; ``"euler"`` keeps the
+paper's raw angles (unwrapped per channel) for comparison.
+
+Rotation modes use Blender's names: ``"XYZ"`` means X is applied first, then
+Y, then Z (extrinsic axes), which is scipy's lowercase ``"xyz"``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+from scipy.spatial.transform import Rotation
+
+EULER_ORDERS = ("XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX")
+ROTATION_MODES = (*EULER_ORDERS, "QUATERNION", "AXIS_ANGLE")
+REPRESENTATIONS = ("quaternion", "euler")
+
+#: values per frame each rotation mode stores (Blender's layout)
+CHANNELS = {**dict.fromkeys(EULER_ORDERS, 3), "QUATERNION": 4, "AXIS_ANGLE": 4}
+
+
+def continuous_quaternions(q: np.ndarray) -> np.ndarray:
+    """Normalise (w, x, y, z) rows and flip ``q_t`` whenever ``q_t . q_{t-1} < 0``.
+
+    ``q`` and ``-q`` are the same rotation; choosing the sign nearest the
+    previous frame removes the jumps the double cover would otherwise add.
+    """
+    q = np.asarray(q, dtype=np.float64)
+    norms = np.linalg.norm(q, axis=1, keepdims=True)
+    if np.any(norms < 1e-12):
+        raise ValueError("quaternion rotation with zero length")
+    q = q / norms
+    flips = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
+    parity = np.concatenate(([0], np.cumsum(flips) % 2))
+    return q * np.where(parity == 1, -1.0, 1.0)[:, None]
+
+
+def _check_mode(mode: str, values: np.ndarray) -> None:
+    if mode not in CHANNELS:
+        raise ValueError(f"unsupported rotation mode {mode!r}; expected one of {', '.join(ROTATION_MODES)}")
+    if values.ndim != 2 or values.shape[1] != CHANNELS[mode]:
+        raise ValueError(f"rotation mode {mode} needs {CHANNELS[mode]} values per frame, got shape {values.shape}")
+
+
+def to_rotation(values: np.ndarray, mode: str) -> Rotation:
+    """Frames of one bone's rotation channels, in Blender's layout, as a scipy ``Rotation``."""
+    values = np.asarray(values, dtype=np.float64)
+    _check_mode(mode, values)
+    if mode in EULER_ORDERS:
+        # Blender stores (x, y, z) whatever the order; scipy wants them in sequence order
+        return Rotation.from_euler(mode.lower(), values[:, ["XYZ".index(axis) for axis in mode]])
+    if mode == "QUATERNION":
+        return Rotation.from_quat(values[:, [1, 2, 3, 0]])
+    angle, axis = values[:, :1], values[:, 1:]
+    norms = np.linalg.norm(axis, axis=1, keepdims=True)
+    unit = np.divide(axis, norms, out=np.zeros_like(axis), where=norms > 1e-12)
+    return Rotation.from_rotvec(unit * angle)
+
+
+def bone_features(values: np.ndarray, mode: str, representation: str = "quaternion") -> np.ndarray:
+    """One bone's rotation channels -> continuous feature columns.
+
+    ``"quaternion"``: four columns (w, x, y, z) with sign continuity.
+    ``"euler"``: the three Euler angles, unwrapped per channel; Euler input
+    keeps its own angles, other modes are converted to XYZ Euler first.
+    """
+    values = np.asarray(values, dtype=np.float64)
+    _check_mode(mode, values)
+    if representation == "quaternion":
+        if mode == "QUATERNION":
+            return continuous_quaternions(values)
+        xyzw = to_rotation(values, mode).as_quat()
+        return continuous_quaternions(xyzw[:, [3, 0, 1, 2]])
+    if representation == "euler":
+        angles = values if mode in EULER_ORDERS else to_rotation(values, mode).as_euler("xyz")
+        return np.unwrap(angles, axis=0)
+    raise ValueError(f"unknown representation {representation!r}; expected one of {', '.join(REPRESENTATIONS)}")
+
+
+def euler_to_quaternion(angles: np.ndarray, order: str) -> np.ndarray:
+    """Euler angles (frames x 3, radians, Blender order name) -> continuous (w, x, y, z)."""
+    if order not in EULER_ORDERS:
+        raise ValueError(f"unknown Euler order {order!r}; expected one of {', '.join(EULER_ORDERS)}")
+    return bone_features(angles, order, "quaternion")
+
+
+def stack(bones: Iterable[tuple[np.ndarray, str]], representation: str = "quaternion") -> np.ndarray:
+    """Concatenate the features of ``(values, mode)`` pairs into one (frames x dims) matrix."""
+    columns = [bone_features(values, mode, representation) for values, mode in bones]
+    if not columns:
+        raise ValueError("no rotations to build features from")
+    return np.hstack(columns)
+
+
+def jump_count(features: np.ndarray, threshold: float) -> int:
+    """How many frame-to-frame steps move any column by more than ``threshold``.
+
+    Used to compare representations: a real take at 120 fps has no honest
+    jump of a quarter turn, so such steps are discontinuities of the encoding.
+    """
+    steps = np.abs(np.diff(np.asarray(features, dtype=np.float64), axis=0))
+    return int(np.count_nonzero(steps.max(axis=1) > threshold))

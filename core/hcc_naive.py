@@ -1,0 +1,39 @@
+"""The paper's HCC pseudo-code transcribed literally: the oracle for :mod:`.hcc`.
+
+Each pass recomputes the distance of every adjacent pair of clusters,
+takes the argmin (lowest position on ties), merges while it is <= 1, and
+refits the merged cluster's slope from its rows.  O(n^2 k): only for tests
+and for measuring the fast version against.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .checks import as_trajectory
+from .cosine import distance
+
+
+def slope(Z: np.ndarray, first: int, last: int) -> np.ndarray:
+    """Least-squares slope of rows ``first..last`` against the row index."""
+    block = Z[first : last + 1]
+    t = np.arange(first, last + 1, dtype=np.float64)
+    t -= t.mean()
+    return t @ (block - block.mean(axis=0)) / (t @ t)
+
+
+def boundaries(Z: np.ndarray, threshold: float = 1.0) -> np.ndarray:
+    """Same contract as :func:`core.hcc.boundaries`."""
+    Z = as_trajectory(Z, name="Z")
+    spans = [[i, i + 1] for i in range(len(Z) - 1)]  # rows covered by each cluster
+    vectors = [slope(Z, a, b) for a, b in spans]
+    while len(spans) > 1:
+        V = np.array(vectors)
+        cd = distance(V[:-1], V[1:])
+        i = int(np.argmin(cd))
+        if cd[i] > threshold:
+            break
+        spans[i][1] = spans[i + 1][1]
+        del spans[i + 1], vectors[i + 1]
+        vectors[i] = slope(Z, *spans[i])
+    return np.array([b for _, b in spans[:-1]], dtype=np.int64)

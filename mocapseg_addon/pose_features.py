@@ -1,0 +1,114 @@
+"""The pose bones' rotation curves, sampled per frame, as ``core`` feature rows."""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass
+
+import bpy
+import numpy as np
+
+from ..core import features as core_features
+from .action_io import ActionError, assigned_fcurves, frame_range, sample
+
+#: the property each rotation mode keys, and how many channels it has
+ROTATION_PATHS = {
+    **{order: ("rotation_euler", 3) for order in core_features.EULER_ORDERS},
+    "QUATERNION": ("rotation_quaternion", 4),
+    "AXIS_ANGLE": ("rotation_axis_angle", 4),
+}
+_BONE_PATH = re.compile(r'^pose\.bones\["((?:[^"\\]|\\.)*)"\]\.(\w+)$')
+
+
+@dataclass(frozen=True)
+class Take:
+    """What was read: feature rows, the frames they stand for, and where they came from."""
+
+    features: np.ndarray
+    first_frame: int
+    bones: tuple[str, ...]
+
+
+def _unescape(name: str) -> str:
+    return name.replace('\\"', '"').replace("\\\\", "\\")
+
+
+def _bone_curves(fcurves) -> dict[tuple[str, str], dict[int, bpy.types.FCurve]]:
+    out: dict[tuple[str, str], dict[int, bpy.types.FCurve]] = {}
+    for fc in fcurves:
+        m = _BONE_PATH.match(fc.data_path)
+        if m:
+            out.setdefault((_unescape(m.group(1)), m.group(2)), {})[fc.array_index] = fc
+    return out
+
+
+def is_selected(pb: bpy.types.PoseBone) -> bool:
+    """Bone selection: on the pose bone from Blender 5.0, on its armature bone before."""
+    return pb.select if hasattr(pb, "select") else pb.bone.select
+
+
+def _columns(channels: dict[int, bpy.types.FCurve], frames: np.ndarray, current, count: int) -> np.ndarray:
+    """Channel curves sampled at ``frames``; a missing channel holds the bone's current value."""
+    return np.column_stack(
+        [sample(channels[i], frames) if i in channels else np.full(len(frames), current[i]) for i in range(count)]
+    )
+
+
+def read(
+    obj: bpy.types.Object,
+    *,
+    bones: str = "ALL",
+    representation: str = "quaternion",
+    include_root_location: bool = False,
+) -> Take:
+    """Sample every animated bone rotation of ``obj``'s action at each frame of its range.
+
+    ``bones`` is ``"ALL"`` or ``"SELECTED"`` (selected pose bones).  Each bone is
+    read in its own ``rotation_mode``; a bone whose mode has no curves is not
+    animated and is skipped, and a missing channel holds the bone's current
+    value.  Raises :class:`ActionError` with a message for the user.
+    """
+    if obj is None or obj.type != "ARMATURE":
+        raise ActionError(
+            "select an armature: the active object is " + ("nothing" if obj is None else f"a {obj.type.lower()}")
+        )
+    fcurves = assigned_fcurves(obj)
+    action = obj.animation_data.action
+    first, last = frame_range(action)
+    frames = np.arange(first, last + 1)
+    if len(frames) < 3:
+        raise ActionError(f"action '{action.name}' spans {len(frames)} frame(s); at least 3 are needed")
+    curves = _bone_curves(fcurves)
+    pose_bones = list(obj.pose.bones)
+    if bones == "SELECTED":
+        pose_bones = [pb for pb in pose_bones if is_selected(pb)]
+        if not pose_bones:
+            raise ActionError("no bones selected: select pose bones or read all bones")
+    columns, names = [], []
+    for pb in pose_bones:
+        mode = pb.rotation_mode
+        if mode not in ROTATION_PATHS:
+            raise ActionError(f"bone '{pb.name}' uses rotation mode {mode!r}, which mocapseg cannot read")
+        path, count = ROTATION_PATHS[mode]
+        channels = curves.get((pb.name, path))
+        if not channels:
+            continue
+        values = _columns(channels, frames, getattr(pb, path), count)
+        if not np.all(np.isfinite(values)):
+            raise ActionError(f"bone '{pb.name}' has NaN or infinite keys in '{action.name}'")
+        try:
+            columns.append(core_features.bone_features(values, mode, representation))
+        except ValueError as exc:
+            raise ActionError(f"bone '{pb.name}': {exc}") from None
+        names.append(pb.name)
+    if not columns:
+        raise ActionError(f"action '{action.name}' has no rotation curves for the chosen bones")
+    if include_root_location:
+        root = next((pb for pb in obj.pose.bones if pb.parent is None), None)
+        channels = curves.get((root.name, "location")) if root else None
+        if channels:
+            loc = _columns(channels, frames, root.location, 3)
+            if not np.all(np.isfinite(loc)):
+                raise ActionError(f"bone '{root.name}' has NaN or infinite location keys")
+            columns.append(loc)
+    return Take(np.hstack(columns), first, tuple(names))

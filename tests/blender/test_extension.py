@@ -1,0 +1,302 @@
+"""The extension in a real (headless) Blender: installed from its zip, driven through bpy.ops and its API."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from pathlib import Path
+
+import bpy
+import mathutils
+import numpy as np
+import pytest
+
+from blender_helpers import fcurves, import_bvh, key_snapshot, markers
+from conftest import USER_RESOURCES
+
+PATHS = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
+
+
+def reference_features(ext, obj: bpy.types.Object, representation: str = "quaternion") -> tuple[np.ndarray, int]:
+    """Features built the slow, obvious way: ``FCurve.evaluate`` at every frame, bone by bone."""
+    first, last = (round(f) for f in obj.animation_data.action.frame_range)
+    frames = range(first, last + 1)
+    curves = {(fc.data_path, fc.array_index): fc for fc in fcurves(obj)}
+    columns = []
+    for pb in obj.pose.bones:
+        path, count = PATHS.get(pb.rotation_mode, ("rotation_euler", 3))
+        full = f'pose.bones["{pb.name}"].{path}'
+        if not any((full, i) in curves for i in range(count)):
+            continue
+        values = np.array(
+            [
+                [curves[(full, i)].evaluate(f) if (full, i) in curves else getattr(pb, path)[i] for i in range(count)]
+                for f in frames
+            ]
+        )
+        columns.append(ext.core.features.bone_features(values, pb.rotation_mode, representation))
+    return np.hstack(columns), first
+
+
+def scene_fps(scene) -> float:
+    return scene.render.fps / scene.render.fps_base
+
+
+def test_installed_from_the_zip_with_scipy_from_the_bundled_wheel(ext) -> None:
+    import scipy
+
+    assert Path(ext.__file__).is_relative_to(USER_RESOURCES / "extensions")
+    assert (Path(ext.__file__).parent / "core" / "hcc.py").exists()
+    assert not (Path(ext.__file__).parent / "tests").exists()
+    spec_origin = Path(scipy.__file__)
+    pip_scipy = not spec_origin.is_relative_to(USER_RESOURCES)
+    if pip_scipy:
+        pytest.skip(f"scipy is pip-installed in this venv ({spec_origin}), shadowing the bundled wheel")
+    assert spec_origin.is_relative_to(USER_RESOURCES / "extensions" / ".local")
+
+
+def test_registered_operators_panels_and_settings(ext) -> None:
+    for op in ("detect_boundaries", "split_action", "clear_markers"):
+        assert hasattr(bpy.ops.mocapseg, op)
+    props = bpy.ops.mocapseg.detect_boundaries.get_rna_type().properties
+    assert {"cutoff_hz", "filter_order", "variance", "method", "representation", "bones", "fps"} <= set(props.keys())
+    assert props["cutoff_hz"].default == 3.0 and props["method"].default == "hcc"
+    assert bpy.types.MOCAPSEG_PT_view3d.bl_category == "MoCap Seg"
+    assert bpy.types.MOCAPSEG_PT_dopesheet.bl_space_type == "DOPESHEET_EDITOR"
+    assert set(ext.core.METHODS) <= {i.identifier for i in props["method"].enum_items}
+
+
+@pytest.mark.parametrize("order", ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
+def test_core_euler_convention_is_blenders(ext, order: str) -> None:
+    rng = np.random.default_rng(0)
+    angles = rng.uniform(-math.pi, math.pi, size=(40, 3))
+    q = ext.core.features.euler_to_quaternion(angles, order)
+    for a, got in zip(angles, q):
+        want = mathutils.Euler(a, order).to_quaternion()
+        assert abs(abs(mathutils.Quaternion(got).dot(want)) - 1) < 1e-6  # mathutils works in float32
+
+
+@pytest.mark.parametrize(
+    ("name", "options"),
+    [
+        ("131_03.bvh", {}),  # 3dsMax skeleton: ZYX legs, ZXY arms -> two Blender orders
+        ("10_01.bvh", {}),  # Poser skeleton with fingers, 43 joints
+        ("cmuGolf.bvh", {}),  # 59 joints, ZXY everywhere
+        ("12_01.bvh", {"rotate_mode": "QUATERNION"}),  # MotionBuilder skeleton, read as quaternions
+        ("13_32.bvh", {"use_fps_scale": True, "update_scene_fps": False}),  # keys at sub-frame times
+    ],
+)
+def test_markers_are_core_segment_of_the_same_features(ext, fresh, name: str, options: dict) -> None:
+    obj = import_bvh(name, **options)
+    if options.get("rotate_mode") == "QUATERNION":
+        assert {pb.rotation_mode for pb in obj.pose.bones} == {"QUATERNION"}
+    if options.get("use_fps_scale"):
+        keys = fcurves(obj)[3].keyframe_points
+        assert keys[1].co[0] % 1 != 0  # the importer really scaled times
+    features, first = reference_features(ext, obj)
+    expected = ext.core.segment(features, scene_fps(fresh)).boundaries + first
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    got = [m.frame for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)]
+    assert len(got) > 0
+    np.testing.assert_array_equal(got, expected)
+    assert [m.name for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)][:2] == ["prim_001", "prim_002"]
+    assert "boundaries" in fresh.mocapseg.last_summary
+
+
+def test_orders_in_the_files_reach_blender(fresh) -> None:
+    obj = import_bvh("131_01.bvh")
+    assert {pb.rotation_mode for pb in obj.pose.bones} == {"ZYX", "ZXY"}  # the importer keeps each bone's order
+
+
+def test_operator_parameters_override_the_panel(ext, fresh) -> None:
+    obj = import_bvh("131_01.bvh")
+    features, first = reference_features(ext, obj, "euler")
+    seg = ext.core.segment(features, 60.0, cutoff_hz=4.0, method="velocity")
+    bpy.ops.mocapseg.detect_boundaries(fps=60.0, cutoff_hz=4.0, method="velocity", representation="euler")
+    assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
+
+
+def test_user_markers_survive_and_reruns_replace_only_ours(fresh) -> None:
+    import_bvh("131_02.bvh")
+    fresh.timeline_markers.new("my cue", frame=5)
+    fresh.timeline_markers.new("prim_001", frame=7)  # the user's, despite the name
+    bpy.ops.mocapseg.detect_boundaries()
+    first = markers(fresh)
+    bpy.ops.mocapseg.detect_boundaries(cutoff_hz=2.0)
+    second = markers(fresh)
+    assert ("my cue", 5) in second and ("prim_001", 7) in second
+    assert first != second
+    ours = [m for m in second if m not in {("my cue", 5), ("prim_001", 7)}]
+    moved = fresh.timeline_markers[-1]  # the user moves one of ours: it becomes theirs
+    moved.frame += 1
+    assert bpy.ops.mocapseg.clear_markers() == {"FINISHED"}
+    left = markers(fresh)
+    assert left == sorted([("my cue", 5), ("prim_001", 7), (moved.name, moved.frame)])
+    assert len(ours) > 3
+
+
+def test_split_covers_the_take_and_plays_the_same_poses(ext, fresh, tmp_path) -> None:
+    obj = import_bvh("131_03.bvh")
+    source = obj.animation_data.action
+    before = key_snapshot(obj)
+    bpy.ops.mocapseg.detect_boundaries()
+    cuts = sorted(m.frame for m in fresh.timeline_markers)
+    assert bpy.ops.mocapseg.split_action(nla=True) == {"FINISHED"}
+    made = [a for a in bpy.data.actions if a.name.startswith(f"{source.name}_prim")]
+    made.sort(key=lambda a: a.name)
+    assert len(made) == len(cuts) + 1
+    first, last = (round(f) for f in source.frame_range)
+    ranges = [tuple(round(f) for f in a.frame_range) for a in made]
+    assert ranges[0][0] == first and ranges[-1][1] == last
+    assert all(a[1] == b[0] for a, b in itertools.pairwise(ranges))  # no gaps: neighbours share the cut frame
+    assert [r[0] for r in ranges[1:]] == cuts
+    assert all(a.use_fake_user for a in made)
+    # same poses at matching frames: play the source, then each primitive, and compare bone matrices
+    samples = {}
+    for frame in range(first, last + 1, 7):
+        fresh.frame_set(frame)
+        samples[frame] = [pb.matrix_basis.copy() for pb in obj.pose.bones]
+    addon = ext.mocapseg_addon
+    for action, (a, b) in zip(made, ranges):
+        slot = action.slots[0] if bpy.app.version >= (4, 4, 0) else None
+        obj.animation_data.action = None
+        addon.action_io.assign(obj, action, slot)
+        for frame in (f for f in samples if a <= f <= b):
+            fresh.frame_set(frame)
+            for got, want in zip((pb.matrix_basis for pb in obj.pose.bones), samples[frame]):
+                assert np.allclose(np.array(got), np.array(want), atol=1e-5)
+    addon.action_io.assign(obj, source, source.slots[0] if bpy.app.version >= (4, 4, 0) else None)
+    # NLA: one strip per primitive at its frames
+    track = obj.animation_data.nla_tracks[-1]
+    assert [(int(s.frame_start), int(s.frame_end)) for s in track.strips] == ranges
+    # the source is untouched, bit for bit
+    after = key_snapshot(obj)
+    assert before.keys() == after.keys()
+    assert all(np.array_equal(before[k], after[k]) for k in before)
+    # and everything survives a save and reload
+    path = tmp_path / "split.blend"
+    bpy.ops.wm.save_as_mainfile(filepath=str(path))
+    bpy.ops.wm.open_mainfile(filepath=str(path))
+    reloaded = {a.name: tuple(round(f) for f in a.frame_range) for a in bpy.data.actions}
+    assert all(reloaded[a] == r for a, r in zip([m for m in reloaded if m.startswith("131_03_prim")], ranges))
+    assert len([m for m in reloaded if m.startswith("131_03_prim")]) == len(ranges)
+
+
+def test_split_from_scratch_starting_at_frame_one(ext, fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    assert not fresh.timeline_markers
+    bpy.ops.mocapseg.split_action(start_at_one=True, name_template="clip_{index}_{start}-{end}")
+    made = sorted((a for a in bpy.data.actions if a.name.startswith("clip_")), key=lambda a: int(a.name.split("_")[1]))
+    assert len(made) > 2
+    assert all(round(a.frame_range[0]) == 1 for a in made)
+    assert not fresh.timeline_markers  # a fresh detection does not leave markers behind
+    name = made[1].name
+    start, end = (int(x) for x in name.split("_")[2].split("-"))
+    assert round(made[1].frame_range[1]) == end - start + 1
+    if bpy.app.version >= (4, 4, 0):
+        assert made[1].slots[0].target_id_type == "OBJECT"
+    assert obj.animation_data.action.name == "12_01"
+
+
+def test_split_follows_markers_the_animator_moved(ext, fresh) -> None:
+    import_bvh("13_32.bvh")
+    for frame in (100, 200):
+        fresh.timeline_markers.new("prim_hand", frame=frame)
+    bpy.ops.mocapseg.split_action()
+    made = sorted(a.name for a in bpy.data.actions if "_prim" in a.name)
+    assert [tuple(round(f) for f in bpy.data.actions[n].frame_range) for n in made] == [
+        (1, 100),
+        (100, 200),
+        (200, 337),
+    ]
+
+
+# --- bad input: an error, and nothing changed ---------------------------------------------------
+
+
+def state(scene):
+    obj = bpy.context.view_layer.objects.active
+    keys = key_snapshot(obj) if obj is not None and obj.animation_data and obj.animation_data.action else {}
+    return markers(scene), sorted(a.name for a in bpy.data.actions), keys
+
+
+def assert_refused(scene, message: str, op=None) -> None:
+    before = state(scene)
+    for call in (op or bpy.ops.mocapseg.detect_boundaries, bpy.ops.mocapseg.split_action):
+        with pytest.raises(RuntimeError, match=message):
+            call()
+    after = state(scene)
+    assert before[:2] == after[:2]
+    assert before[2].keys() == after[2].keys()
+    assert all(np.array_equal(before[2][k], after[2][k], equal_nan=True) for k in before[2])
+
+
+def test_no_armature(fresh) -> None:
+    assert_refused(fresh, "Make an armature the active object")
+    bpy.ops.object.empty_add()
+    fresh.timeline_markers.new("keep", frame=3)
+    assert_refused(fresh, "Make an armature the active object")
+
+
+def test_no_action(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    obj.animation_data.action = None
+    assert_refused(fresh, "has no action")
+
+
+def test_action_too_short(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    for fc in fcurves(obj):
+        kp = fc.keyframe_points
+        while len(kp) > 2:
+            kp.remove(kp[len(kp) - 1], fast=True)
+        fc.update()
+    assert_refused(fresh, "too short")
+
+
+def test_no_rotation_curves(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    for fc in fcurves(obj):
+        if "rotation" in fc.data_path:
+            fc.data_path = fc.data_path.replace("rotation_euler", "scale")
+    assert_refused(fresh, "no rotation curves")
+
+
+def test_nan_keys(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    fc = next(f for f in fcurves(obj) if "rotation" in f.data_path)
+    co = np.empty(2 * len(fc.keyframe_points))
+    fc.keyframe_points.foreach_get("co", co)
+    co[21] = np.nan
+    fc.keyframe_points.foreach_set("co", co)
+    assert_refused(fresh, "NaN")
+
+
+def test_selected_bones_only_needs_a_selection(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    owner = (lambda pb: pb) if hasattr(obj.pose.bones[0], "select") else (lambda pb: pb.bone)  # 5.0 moved it
+    for pb in obj.pose.bones:
+        owner(pb).select = False
+    with pytest.raises(RuntimeError, match="no bones selected"):
+        bpy.ops.mocapseg.detect_boundaries(bones="SELECTED")
+    assert not fresh.timeline_markers
+    legs = [pb for pb in obj.pose.bones if "Leg" in pb.name or "Foot" in pb.name]
+    for pb in legs:
+        owner(pb).select = True
+    bpy.ops.mocapseg.detect_boundaries(bones="SELECTED")
+    assert fresh.timeline_markers  # the legs alone still walk
+
+
+def test_bad_name_template_changes_nothing(fresh) -> None:
+    import_bvh("12_01.bvh")
+    before = sorted(a.name for a in bpy.data.actions)
+    with pytest.raises(RuntimeError, match="template"):
+        bpy.ops.mocapseg.split_action(name_template="{shot}_{index}")
+    assert sorted(a.name for a in bpy.data.actions) == before
+
+
+def test_clear_without_markers_is_greyed_out(fresh) -> None:
+    fresh.timeline_markers.new("keep", frame=3)
+    with pytest.raises(RuntimeError, match="no mocapseg markers"):
+        bpy.ops.mocapseg.clear_markers()
+    assert markers(fresh) == [("keep", 3)]

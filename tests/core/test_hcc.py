@@ -1,0 +1,90 @@
+"""The fast HCC must equal the literal transcription of the paper, and behave like a segmentation."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import core
+from core import bvh, features, hcc, hcc_naive
+from testdata import BVH_FILES
+
+
+def trajectory(seed: int, n: int, k: int, kind: str) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    if kind == "walk":
+        return np.cumsum(rng.normal(size=(n, k)), axis=0)
+    if kind == "smooth":
+        return core.lowpass.lowpass(np.cumsum(rng.normal(size=(n, k)), axis=0), 60.0, 3.0, 5)
+    if kind == "plateaus":  # held poses: runs of zero velocity
+        steps = rng.normal(size=(n, k)) * (rng.random((n, 1)) < 0.4)
+        return np.cumsum(steps, axis=0)
+    if kind == "piecewise":  # straight strokes with noise
+        turns = np.sort(rng.choice(np.arange(1, n), size=max(1, n // 15), replace=False))
+        dirs = rng.normal(size=(len(turns) + 1, k))
+        v = dirs[np.searchsorted(turns, np.arange(n), side="right")]
+        return np.cumsum(v + 0.05 * rng.normal(size=(n, k)), axis=0)
+    raise AssertionError(kind)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(3, 300),
+    k=st.integers(1, 6),
+    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
+)
+def test_fast_equals_oracle_on_random_trajectories(seed: int, n: int, k: int, kind: str) -> None:
+    Z = trajectory(seed, n, k, kind)
+    np.testing.assert_array_equal(hcc.boundaries(Z), hcc_naive.boundaries(Z))
+
+
+@pytest.mark.parametrize("path", BVH_FILES, ids=lambda p: p.name)
+@pytest.mark.parametrize("representation", features.REPRESENTATIONS)
+def test_fast_equals_oracle_on_real_takes(path, representation: str) -> None:
+    take = bvh.read(path)
+    Z = core.segment(features.stack(take.bones(), representation), take.fps).trajectory
+    fast = hcc.boundaries(Z)
+    assert len(fast) > 0
+    np.testing.assert_array_equal(fast, hcc_naive.boundaries(Z))
+
+
+@settings(max_examples=100, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(3, 400), k=st.integers(1, 5))
+def test_boundaries_are_sorted_unique_in_range_and_deterministic(seed: int, n: int, k: int) -> None:
+    Z = trajectory(seed, n, k, "walk")
+    b = hcc.boundaries(Z)
+    assert b.dtype == np.int64
+    assert np.all(np.diff(b) > 0)
+    assert b.size == 0 or (b[0] >= 1 and b[-1] <= n - 2)
+    np.testing.assert_array_equal(b, hcc.boundaries(Z.copy()))
+
+
+def test_clusters_cover_every_row_and_end_at_right_angles() -> None:
+    Z = trajectory(7, 500, 3, "piecewise")
+    spans = hcc.clusters(Z)
+    assert spans[0][0] == 0 and spans[-1][1] == len(Z) - 1
+    assert all(a[1] == b[0] for a, b in itertools.pairwise(spans))
+    slopes = np.array([hcc_naive.slope(Z, a, b) for a, b in spans])
+    assert np.all(core.cosine.adjacent(slopes) > 1.0)
+
+
+def test_reversals_are_cut_and_straight_lines_are_not() -> None:
+    assert hcc.boundaries(np.c_[np.arange(50.0), np.zeros(50)]).size == 0
+    zigzag = np.c_[np.concatenate([np.arange(10.0), 8 - np.arange(9.0), 1 + np.arange(9.0)]), np.zeros(28)]
+    np.testing.assert_array_equal(hcc.boundaries(zigzag), [9, 18])
+
+
+def test_singleton_slope_is_the_velocity() -> None:
+    Z = np.random.default_rng(1).normal(size=(5, 3))
+    np.testing.assert_allclose(hcc_naive.slope(Z, 2, 3), Z[3] - Z[2])
+
+
+def test_long_trajectories_stay_exact() -> None:
+    """Far from the origin in time, centred statistics must not drift from the oracle."""
+    Z = trajectory(3, 4000, 3, "smooth") + 1e3
+    np.testing.assert_array_equal(hcc.boundaries(Z), hcc_naive.boundaries(Z))

@@ -115,7 +115,7 @@ def test_reruns_skip_takes_that_are_up_to_date(tmp_path) -> None:
 
 
 def test_blender_style_invocation_with_split_and_options(tmp_path) -> None:
-    """What ``blender --background --python mocapseg_batch.py -- ARGS`` does: run the file as __main__, Blender's argv."""
+    """Run the file as __main__ with Blender's argv, as ``blender --background --python SCRIPT -- ARGS`` does."""
     out = tmp_path / "out"
     argv = [
         "blender",

@@ -5,7 +5,9 @@ PYTHON ?= python3.11
 BLENDERS := 4.2 4.5 5.0
 DEV := .venvs/dev/bin/python
 
-.PHONY: test lint test-core test-blender demo bench extension clean
+.PHONY: test lint test-core demo bench extension clean
+# keep the venv stamps: make would otherwise delete them as intermediate files
+.PRECIOUS: .venvs/%/.ready
 
 test: lint test-core $(addprefix test-blender-,$(BLENDERS))
 

@@ -49,7 +49,6 @@ def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
     end = list(range(m))  # last owned row of the cluster starting at s
     nxt = list(range(1, m + 1))  # start of the next cluster; m past the last
     prv = list(range(-1, m - 1))
-    count = [1] * m
     # per cluster, over its owned rows: the sum of z, and the sum of (t - s) z
     # with t counted from the cluster's own start s (None for singletons,
     # whose sum is 0).  A local origin keeps the magnitudes near the data's.
@@ -68,8 +67,9 @@ def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
             continue  # stale: the pair changed since this entry was pushed
         b = nxt[a]
         # merge b into a: b's rows sit na steps after a's origin
-        na = count[a]
-        n = na + count[b]
+        e = end[b]
+        na = b - a  # rows a owns: a..b-1
+        n = e - a + 1
         sa, sb = total[a], total[b]
         ma, mb = moment[a], moment[b]
         if ma is None and mb is None:
@@ -81,13 +81,12 @@ def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
         else:
             mo = [p + q + na * y for p, q, y in zip(ma, mb, sb)]
         su = [x + y for x, y in zip(sa, sb)]
-        e = end[b]
         scale = 12.0 / ((n + 1) * n * (n + 2))
         h = n / 2.0
         # slope of rows s..e+1: sum of (t - centre) z over them, over sum of (t - centre)^2
         s = [(p + h * (r - q)) * scale for p, q, r in zip(mo, su, rows[e + 1])]
         ns = hypot(*s)
-        count[a], total[a], moment[a], end[a], slope[a], norm[a] = n, su, mo, e, s, ns
+        total[a], moment[a], end[a], slope[a], norm[a] = su, mo, e, s, ns
         right[b] = total[b] = moment[b] = slope[b] = None  # retire the absorbed cluster
         after = nxt[b]
         nxt[a] = after

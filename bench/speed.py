@@ -1,0 +1,125 @@
+"""Speed of the engine, printed as tables (median of several runs on this machine).
+
+    python bench/speed.py            # the full tables, up to 10^6 rows
+    python bench/speed.py --quick    # up to 10^5 rows
+
+1. ``core.segment`` on a CMU-sized take (6250 frames x 93 Euler channels,
+   real CMU motion from tests/data), fast HCC beside the naive transcription.
+2. ``core.hcc.boundaries`` alone on smooth 8-D trajectories from 10^3 to 10^6
+   rows, with the naive version where it finishes in reasonable time.
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+import tracemalloc
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import core  # noqa: E402
+from core import bvh, features, hcc, hcc_naive, lowpass  # noqa: E402
+
+CMU_FRAMES = 6250
+
+
+def cmu_take(representation: str = "euler") -> tuple[np.ndarray, float]:
+    """6250 frames of real CMU motion on the 31-joint skeleton, takes joined end to end."""
+    parts = []
+    for name in ("01_01", "131_01", "131_02", "131_03", "12_01", "13_32"):
+        take = bvh.read(ROOT / "tests" / "data" / f"{name}.bvh")
+        parts.append(features.stack(take.bones(), representation))
+    X = np.concatenate(parts)[:CMU_FRAMES]
+    assert X.shape[0] == CMU_FRAMES
+    return X, 120.0
+
+
+def smooth_trajectory(n: int, k: int = 8, seed: int = 0) -> np.ndarray:
+    """A random walk low-passed like real motion: smooth, with turns at every scale."""
+    rng = np.random.default_rng(seed)
+    return lowpass.lowpass(np.cumsum(rng.normal(size=(n, k)), axis=0), 120.0, 3.0, 5)
+
+
+def median_time(fn, repeats: int) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def naive_segment(X: np.ndarray, fps: float) -> np.ndarray:
+    """The same pipeline with the naive HCC."""
+    Z = core.pca.reduce(lowpass.lowpass(X, fps), 0.8).Z
+    return hcc_naive.boundaries(Z)
+
+
+def table(header: list[str], rows: list[list[str]]) -> str:
+    widths = [max(len(str(x)) for x in col) for col in zip(header, *rows, strict=True)]
+    line = lambda cells: "| " + " | ".join(str(c).rjust(w) for c, w in zip(cells, widths, strict=True)) + " |"  # noqa: E731
+    return "\n".join([line(header), "|" + "|".join("-" * (w + 2) for w in widths) + "|", *map(line, rows)])
+
+
+def pipeline_table(repeats: int) -> str:
+    rows = []
+    for representation in ("euler", "quaternion"):
+        X, fps = cmu_take(representation)
+        seg = core.segment(X, fps)
+        fast = median_time(lambda: core.segment(X, fps), repeats)
+        naive = median_time(lambda: naive_segment(X, fps), max(1, repeats // 3))
+        assert np.array_equal(naive_segment(X, fps), seg.boundaries)
+        stages = {k: statistics.median(core.segment(X, fps).timings[k] for _ in range(repeats)) for k in ("lowpass", "pca", "hcc")}
+        rows.append([
+            f"{X.shape[0]} x {X.shape[1]} ({representation})", seg.components, seg.boundaries.size,
+            f"{stages['lowpass'] * 1e3:.1f}", f"{stages['pca'] * 1e3:.1f}", f"{stages['hcc'] * 1e3:.1f}",
+            f"{fast * 1e3:.1f}", f"{naive * 1e3:.0f}", f"{naive / fast:.0f}x",
+        ])
+    header = ["take", "k", "boundaries", "lowpass ms", "pca ms", "hcc ms", "segment ms", "naive ms", "speed-up"]
+    return table(header, rows)
+
+
+def scaling_table(sizes: list[int], repeats: int) -> str:
+    rows = []
+    previous = None
+    for n in sizes:
+        Z = smooth_trajectory(n)
+        reps = repeats if n <= 100_000 else 1
+        t = median_time(lambda: hcc.boundaries(Z), reps)
+        tracemalloc.start()
+        b = hcc.boundaries(Z)
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+        naive = "-"
+        if n <= 10_000:
+            tn = median_time(lambda: hcc_naive.boundaries(Z), 1)
+            assert np.array_equal(hcc_naive.boundaries(Z), b)
+            naive = f"{tn:.2f}"
+        growth = f"{t / previous:.1f}x" if previous else ""
+        previous = t
+        rows.append([f"{n:,}", f"{t:.3f}", f"{t / n * 1e6:.1f}", growth, naive, f"{peak / 2**20:.0f}", b.size])
+    header = ["rows (k=8)", "fast s", "us/row", "growth x10", "naive s", "peak MiB", "boundaries"]
+    return table(header, rows)
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="stop the scaling table at 10^5 rows")
+    ap.add_argument("--repeats", type=int, default=7)
+    args = ap.parse_args()
+    print("core.segment on a CMU-sized take, HCC fast vs naive (median of runs):")
+    print(pipeline_table(args.repeats))
+    print()
+    sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
+    print("core.hcc.boundaries alone, smooth 8-D trajectories:")
+    print(scaling_table(sizes, max(3, args.repeats // 2)))
+
+
+if __name__ == "__main__":
+    main()

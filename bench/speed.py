@@ -46,13 +46,14 @@ def smooth_trajectory(n: int, k: int = 8, seed: int = 0) -> np.ndarray:
     return lowpass.lowpass(np.cumsum(rng.normal(size=(n, k)), axis=0), 120.0, 3.0, 5)
 
 
-def median_time(fn, repeats: int) -> float:
+def median_time(repeats: int, fn, *args):
+    """Median seconds of ``fn(*args)`` over ``repeats`` runs, and its last result."""
     times = []
     for _ in range(repeats):
         t0 = time.perf_counter()
-        fn()
+        result = fn(*args)
         times.append(time.perf_counter() - t0)
-    return statistics.median(times)
+    return statistics.median(times), result
 
 
 def naive_segment(X: np.ndarray, fps: float) -> np.ndarray:
@@ -71,16 +72,25 @@ def pipeline_table(repeats: int) -> str:
     rows = []
     for representation in ("euler", "quaternion"):
         X, fps = cmu_take(representation)
-        seg = core.segment(X, fps)
-        fast = median_time(lambda: core.segment(X, fps), repeats)
-        naive = median_time(lambda: naive_segment(X, fps), max(1, repeats // 3))
-        assert np.array_equal(naive_segment(X, fps), seg.boundaries)
-        stages = {k: statistics.median(core.segment(X, fps).timings[k] for _ in range(repeats)) for k in ("lowpass", "pca", "hcc")}
-        rows.append([
-            f"{X.shape[0]} x {X.shape[1]} ({representation})", seg.components, seg.boundaries.size,
-            f"{stages['lowpass'] * 1e3:.1f}", f"{stages['pca'] * 1e3:.1f}", f"{stages['hcc'] * 1e3:.1f}",
-            f"{fast * 1e3:.1f}", f"{naive * 1e3:.0f}", f"{naive / fast:.0f}x",
-        ])
+        runs = [core.segment(X, fps) for _ in range(repeats)]
+        seg = runs[-1]
+        fast = statistics.median(r.timings["total"] for r in runs)
+        stages = {k: statistics.median(r.timings[k] for r in runs) for k in ("lowpass", "pca", "hcc")}
+        naive, naive_bounds = median_time(max(1, repeats // 3), naive_segment, X, fps)
+        assert np.array_equal(naive_bounds, seg.boundaries)
+        rows.append(
+            [
+                f"{X.shape[0]} x {X.shape[1]} ({representation})",
+                seg.components,
+                seg.boundaries.size,
+                f"{stages['lowpass'] * 1e3:.1f}",
+                f"{stages['pca'] * 1e3:.1f}",
+                f"{stages['hcc'] * 1e3:.1f}",
+                f"{fast * 1e3:.1f}",
+                f"{naive * 1e3:.0f}",
+                f"{naive / fast:.0f}x",
+            ]
+        )
     header = ["take", "k", "boundaries", "lowpass ms", "pca ms", "hcc ms", "segment ms", "naive ms", "speed-up"]
     return table(header, rows)
 
@@ -91,15 +101,15 @@ def scaling_table(sizes: list[int], repeats: int) -> str:
     for n in sizes:
         Z = smooth_trajectory(n)
         reps = repeats if n <= 100_000 else 1
-        t = median_time(lambda: hcc.boundaries(Z), reps)
+        t, _ = median_time(reps, hcc.boundaries, Z)
         tracemalloc.start()
         b = hcc.boundaries(Z)
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
         naive = "-"
         if n <= 10_000:
-            tn = median_time(lambda: hcc_naive.boundaries(Z), 1)
-            assert np.array_equal(hcc_naive.boundaries(Z), b)
+            tn, naive_bounds = median_time(1, hcc_naive.boundaries, Z)
+            assert np.array_equal(naive_bounds, b)
             naive = f"{tn:.2f}"
         growth = f"{t / previous:.1f}x" if previous else ""
         previous = t

@@ -9,12 +9,13 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.pca`       principal components up to a variance share
 - :mod:`.cosine`    velocities and cosine distance
 - :mod:`.hcc`       hierarchical cosine clustering (the method)
+- :mod:`.hccplus`   HCC cut first at rests and speed dips (beyond the paper)
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.evaluate`  precision / recall / F1 against reference boundaries
 - :mod:`.segment`   the whole pipeline, :func:`segment`
 """
 
-from . import baselines, cosine, evaluate, features, hcc, lowpass, pca
+from . import baselines, cosine, evaluate, features, hcc, hccplus, lowpass, pca
 from .segment import METHODS, Segmentation, segment
 
 __all__ = [
@@ -25,6 +26,7 @@ __all__ = [
     "evaluate",
     "features",
     "hcc",
+    "hccplus",
     "lowpass",
     "pca",
     "segment",

@@ -25,44 +25,81 @@ import operator
 import numpy as np
 
 from .checks import as_trajectory
-from .cosine import ZERO_NORM, adjacent, velocities
+from .cosine import ZERO_NORM, adjacent
 
 
-def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
+def _limits(threshold: float | np.ndarray, n: int) -> list[float]:
+    if np.ndim(threshold) == 0:
+        return [float(threshold)] * n
+    limits = np.asarray(threshold, dtype=np.float64)
+    if limits.shape != (n,):
+        raise ValueError(f"threshold must be a number or one value per row ({n}), got shape {limits.shape}")
+    return limits.tolist()
+
+
+def _start_partition(Z: np.ndarray, start: np.ndarray | None) -> np.ndarray:
+    m = len(Z) - 1
+    if start is None:
+        return np.arange(m)
+    starts = np.unique(np.asarray(start, dtype=np.int64))
+    if starts[0] != 0 or starts[-1] >= m:
+        raise ValueError(f"start rows must begin at 0 and lie below {m}, got {starts[0]}..{starts[-1]}")
+    return starts
+
+
+def clusters(
+    Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None
+) -> list[tuple[int, int]]:
     """Final clusters as ``(first_row, last_row)`` pairs covering every row of ``Z``.
 
-    ``threshold`` is the cosine distance up to which adjacent clusters merge
-    (1.0, a right angle, in the paper).
+    ``threshold`` is the cosine distance up to which adjacent clusters merge:
+    1.0, a right angle, in the paper.  It may also be one value per row,
+    applying to the pair of clusters that meet at that row.  ``start``
+    (first rows of clusters, from 0) begins from coarser clusters than single
+    velocities.  Both are for HCC+; the paper's HCC uses neither.
     """
     Z = as_trajectory(Z, name="Z")
     rows = Z.tolist()
-    m = len(rows) - 1  # number of velocities, i.e. of initial clusters
-    V = velocities(Z)
-    slope = V.tolist()
-    norm = np.linalg.norm(V, axis=1).tolist()
+    m = len(rows) - 1  # number of velocities
+    limit = _limits(threshold, m + 1)
+    starts = _start_partition(Z, start)
+    stops = np.append(starts[1:], m)  # where each cluster meets the next: one past its owned rows
+    if start is None:
+        slopes = np.diff(Z, axis=0)  # a single velocity's slope is itself
+    else:
+        sizes = stops - starts
+        sums = np.add.reduceat(Z[:m], starts, axis=0)
+        moments = np.add.reduceat(Z[:m] * (np.arange(m) - np.repeat(starts, sizes))[:, None], starts, axis=0)
+        h = sizes[:, None] / 2.0
+        slopes = (moments + h * (Z[stops] - sums)) * (12.0 / ((sizes + 1) * sizes * (sizes + 2)))[:, None]
     # right[a]: distance from the cluster starting at a to the next one; the
-    # heap holds (distance, a) for distances <= threshold, and an entry is
+    # heap holds (distance, a) for pairs that may merge, and an entry is
     # current iff it equals right[a] (None once a has been absorbed)
-    right = adjacent(V).tolist()
-    right.append(math.inf)
-
-    end = list(range(m))  # last owned row of the cluster starting at s
-    nxt = list(range(1, m + 1))  # start of the next cluster; m past the last
-    prv = list(range(-1, m - 1))
-    # per cluster, over its owned rows: the sum of z, and the sum of (t - s) z
-    # with t counted from the cluster's own start s (None for singletons,
-    # whose sum is 0).  A local origin keeps the magnitudes near the data's.
-    total = rows[:m]  # never mutated in place: merges build new lists
-    moment: list[list[float] | None] = [None] * m
+    gaps = [*adjacent(slopes).tolist(), math.inf]
+    norms = np.linalg.norm(slopes, axis=1).tolist()
+    # Per cluster, over its owned rows s..e: the sum of z (total), and the sum
+    # of (t - s) z with t counted from the cluster's own start s (moment; None
+    # for singletons, where it is 0).  A local origin keeps magnitudes near the data's.
+    if start is None:  # singletons: the cluster starting at s is velocity s
+        slope, norm, right, total = slopes.tolist(), norms, gaps, rows[:m]
+        moment: list[list[float] | None] = [None] * m
+        end, nxt, prv = list(range(m)), list(range(1, m + 1)), list(range(-1, m - 1))
+    else:
+        slope, norm, right, total, moment = [None] * m, [0.0] * m, [None] * m, [None] * m, [None] * m
+        end, nxt, prv = [0] * m, [m] * m, [-1] * m
+        previous = -1
+        columns = zip(starts.tolist(), stops.tolist(), gaps, slopes.tolist(), norms, sums.tolist(), moments.tolist())
+        for a, stop, d, v, nv, su, mo in columns:
+            slope[a], norm[a], right[a], total[a], end[a], nxt[a], prv[a] = v, nv, d, su, stop - 1, stop, previous
+            moment[a] = mo if stop - a > 1 else None
+            previous = a
     zero, mul, hypot = ZERO_NORM, operator.mul, math.hypot
 
-    heap = [(d, a) for a, d in enumerate(right[:-1]) if d <= threshold]
+    heap = [(d, a) for a, stop, d in zip(starts.tolist(), stops.tolist(), gaps) if d <= limit[stop]]
     heapq.heapify(heap)
     pop, push = heapq.heappop, heapq.heappush
     while heap:
         d, a = pop(heap)
-        if d > threshold:
-            break
         if right[a] != d:
             continue  # stale: the pair changed since this entry was pushed
         b = nxt[a]
@@ -95,7 +132,7 @@ def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
             nc = norm[after]
             d = 1.0 if ns < zero or nc < zero else 1.0 - sum(map(mul, s, slope[after])) / (ns * nc)
             right[a] = d
-            if d <= threshold:
+            if d <= limit[after]:
                 push(heap, (d, a))
         else:
             right[a] = math.inf
@@ -104,7 +141,7 @@ def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
             nc = norm[before]
             d = 1.0 if ns < zero or nc < zero else 1.0 - sum(map(mul, slope[before], s)) / (nc * ns)
             right[before] = d
-            if d <= threshold:
+            if d <= limit[a]:
                 push(heap, (d, before))
 
     out = []
@@ -115,6 +152,6 @@ def clusters(Z: np.ndarray, threshold: float = 1.0) -> list[tuple[int, int]]:
     return out
 
 
-def boundaries(Z: np.ndarray, threshold: float = 1.0) -> np.ndarray:
+def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None) -> np.ndarray:
     """HCC boundaries of a reduced trajectory ``Z`` (frames x k): the last row of every cluster but the last."""
-    return np.array([last for _, last in clusters(Z, threshold)[:-1]], dtype=np.int64)
+    return np.array([last for _, last in clusters(Z, threshold, start)[:-1]], dtype=np.int64)

@@ -22,16 +22,21 @@ def slope(Z: np.ndarray, first: int, last: int) -> np.ndarray:
     return t @ (block - block.mean(axis=0)) / (t @ t)
 
 
-def boundaries(Z: np.ndarray, threshold: float = 1.0) -> np.ndarray:
+def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None) -> np.ndarray:
     """Same contract as :func:`core.hcc.boundaries`."""
     Z = as_trajectory(Z, name="Z")
-    spans = [[i, i + 1] for i in range(len(Z) - 1)]  # rows covered by each cluster
+    threshold = np.asarray(threshold, dtype=np.float64)
+    per_row = np.ndim(threshold) > 0
+    firsts = list(range(len(Z) - 1)) if start is None else sorted(set(int(s) for s in start))
+    spans = [[a, b] for a, b in zip(firsts, [*firsts[1:], len(Z) - 1])]  # rows covered by each cluster
     vectors = [slope(Z, a, b) for a, b in spans]
     while len(spans) > 1:
         V = np.array(vectors)
         cd = distance(V[:-1], V[1:])
+        limit = threshold[[b for _, b in spans[:-1]]] if per_row else threshold  # at the row where pairs meet
+        cd[cd > limit] = np.inf  # pairs that may not merge
         i = int(np.argmin(cd))
-        if cd[i] > threshold:
+        if not np.isfinite(cd[i]):
             break
         spans[i][1] = spans[i + 1][1]
         del spans[i + 1], vectors[i + 1]

@@ -8,13 +8,13 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import baselines, hcc
+from . import baselines, hcc, hccplus
 from .checks import as_trajectory, check_fps
 from .lowpass import lowpass
 from .pca import reduce
 
 #: every accepted ``method`` name
-METHODS: tuple[str, ...] = ("hcc", "velocity", "curvature")
+METHODS: tuple[str, ...] = ("hcc", "hcc+", "velocity", "curvature")
 
 
 @dataclass(frozen=True)
@@ -47,6 +47,8 @@ class Segmentation:
 def _run_method(Z: np.ndarray, fps: float, method: str) -> np.ndarray:
     if method == "hcc":
         return hcc.boundaries(Z)
+    if method == "hcc+":
+        return hccplus.boundaries(Z, fps)
     if method == "velocity":
         return baselines.velocity_boundaries(Z)
     if method == "curvature":

@@ -103,6 +103,8 @@ def clusters(
         if right[a] != d:
             continue  # stale: the pair changed since this entry was pushed
         b = nxt[a]
+        if d > limit[b]:
+            continue  # stale, though equal in value: a's neighbour changed to one it may not merge with
         # merge b into a: b's rows sit na steps after a's origin
         e = end[b]
         na = b - a  # rows a owns: a..b-1

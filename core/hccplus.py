@@ -1,40 +1,43 @@
-"""HCC+: the paper's hierarchical cosine clustering, told where the body slows down, bends or rests.
+"""HCC+: the paper's hierarchical cosine clustering, told where the trajectory bends and where the body rests.
 
 The benchmark (bench/results.md) shows what paper-exact HCC misses:
 
 - at rest the velocity is filtered noise pointing anywhere, so HCC cuts a
   hold into many small clusters (over-segmentation near rest);
-- movements that turn by less than 90 degrees, at a speed minimum or at a
-  bend of the trajectory, are merged into one.
+- movements that turn by less than 90 degrees are merged into one, even
+  where the turn is sharp or happens while the body slows down.
 
 HCC+ keeps the clustering (smallest cosine distance first, least-squares
-slopes, stop at 90 degrees) and adds candidate rows from the speed:
+slopes, the paper's 90-degree rule) and adds two kinds of rows, found from
+the reduced trajectory's speed and curvature:
 
-- slow-downs: local speed minima at most ``dip`` x the lower of the nearby
-  speed peaks; bends: local curvature maxima ``bend`` x above the median;
-- holds: runs slower than ``rest`` x the mean speed.  Inside a hold anything
-  merges, so it becomes one cluster, cut once in its middle.
+- bends: curvature peaks at least ``bend`` x the take's median curvature, at
+  least 0.2 s apart.  Curvature ``|v x a| / |v|^3`` peaks where the direction
+  changes quickly, and where the body slows down between two movements;
+- holds: runs slower than ``rest`` x the mean speed, and the take's own
+  resting start and end.
 
-First pass: HCC with every candidate row as a wall, so the clusters on each
-side grow to the size of whole movements before they are compared.  Second
-pass: the same greedy merging over those clusters, where two clusters meeting
-at a candidate row merge only if they turn by less than ``turn`` (cosine
-distance), and elsewhere by the paper's rule.
+First pass: HCC with a wall at every bend, so the clusters on each side grow
+to whole movements before they are compared.  Inside a hold anything merges
+(with the movements it touches) and its middle row is a wall, so each hold
+between two movements is cut exactly once, and a resting start or end not at all.  Second pass:
+the same clustering continues from those clusters; two clusters meeting at a
+bend now merge unless they turn by more than ``turn`` (a cosine distance:
+0.3 is about 45 degrees), and everywhere else by the paper's rule.
 """
 
 from __future__ import annotations
 
 import numpy as np
-from scipy import ndimage, signal
+from scipy import signal
 
 from . import hcc
 from .baselines import curvature, speed
 
-REST = 0.1
-DIP = 0.4
+REST = 0.12
 BEND = 2.0
 TURN = 0.3
-PEAK_WINDOW_S = 0.4
+BEND_GAP_S = 0.2
 REST_GAP_S = 0.1
 
 
@@ -43,45 +46,36 @@ def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
     return list(zip(edges[::2], edges[1::2] - 1, strict=True))
 
 
-def candidates(
-    Z: np.ndarray, fps: float, *, rest: float = REST, dip: float = DIP, bend: float = BEND
-) -> tuple[np.ndarray, np.ndarray, list[tuple[int, int]]]:
-    """Rows where the body slows down, rows where it bends, and the holds (first, last row)."""
-    n = len(Z)
-    s = speed(Z)
-    w = max(1, round(PEAK_WINDOW_S * fps))
-    before = ndimage.maximum_filter1d(s, size=w + 1, origin=w // 2)
-    after = ndimage.maximum_filter1d(s, size=w + 1, origin=-(w // 2))
-    slow = signal.argrelmin(s)[0]
-    slow = slow[s[slow] <= dip * np.minimum(before, after)[slow]]
+def bends(Z: np.ndarray, fps: float, bend: float = BEND) -> np.ndarray:
+    """Rows where the trajectory bends: curvature peaks ``bend`` x above its median, 0.2 s apart."""
     kappa = curvature(Z)
-    bends = signal.argrelmax(kappa)[0]
-    bends = bends[kappa[bends] >= bend * np.median(kappa)]
-    resting = ndimage.binary_closing(s < rest * s.mean(), structure=np.ones(max(1, round(REST_GAP_S * fps))))
-    holds = [(a, b) for a, b in _runs(resting) if a > 0 and b < n - 1]
-    return slow, bends, holds
+    peaks, _ = signal.find_peaks(kappa, height=bend * np.median(kappa), distance=max(1, round(BEND_GAP_S * fps)))
+    return peaks
 
 
-def boundaries(
-    Z: np.ndarray,
-    fps: float,
-    *,
-    rest: float = REST,
-    dip: float = DIP,
-    bend: float = BEND,
-    turn: float = TURN,
-) -> np.ndarray:
+def holds(Z: np.ndarray, fps: float, rest: float = REST) -> list[tuple[int, int]]:
+    """Runs (first, last row) slower than ``rest`` x the mean speed; gaps under 0.1 s are closed."""
+    s = speed(Z)
+    slow = s < rest * s.mean()
+    gap = round(REST_GAP_S * fps)
+    for a, b in _runs(~slow):  # close short gaps between slow runs
+        if a > 0 and b < len(s) - 1 and b - a + 1 < gap:
+            slow[a : b + 1] = True
+    return _runs(slow)
+
+
+def boundaries(Z: np.ndarray, fps: float, *, rest: float = REST, bend: float = BEND, turn: float = TURN) -> np.ndarray:
     """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) sampled at ``fps``."""
     n = len(Z)
     if speed(Z).mean() <= 0:
         return np.empty(0, dtype=np.int64)
-    slow, bends, holds = candidates(Z, fps, rest=rest, dip=dip, bend=bend)
-    walls = np.ones(n)
-    walls[slow] = walls[bends] = -1.0
-    second = np.ones(n)
-    second[slow] = second[bends] = turn
-    for a, b in holds:
-        walls[a : b + 1] = second[a : b + 1] = 2.0
-        walls[(a + b) // 2] = second[(a + b) // 2] = -1.0
+    at_bends = bends(Z, fps, bend)
+    walls, second = np.ones(n), np.ones(n)
+    walls[at_bends], second[at_bends] = -1.0, turn
+    for a, b in holds(Z, fps, rest):
+        # a hold merges with whatever it touches (its edge rows included) ...
+        walls[a : b + 2] = second[a : b + 2] = 2.0
+        if a > 0 and b < n - 1:  # ... and, between two movements, is cut once in its middle
+            walls[(a + b) // 2] = second[(a + b) // 2] = -1.0
     first_pass = hcc.clusters(Z, walls)
     return hcc.boundaries(Z, second, start=[a for a, _ in first_pass])

@@ -88,3 +88,31 @@ def test_long_trajectories_stay_exact() -> None:
     """Far from the origin in time, centred statistics must not drift from the oracle."""
     Z = trajectory(3, 4000, 3, "smooth") + 1e3
     np.testing.assert_array_equal(hcc.boundaries(Z), hcc_naive.boundaries(Z))
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(3, 200),
+    k=st.integers(1, 4),
+    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
+)
+def test_per_row_thresholds_and_start_partitions_equal_the_oracle(seed: int, n: int, k: int, kind: str) -> None:
+    """HCC+ drives the same clustering with a threshold per row and coarser starting clusters."""
+    Z = trajectory(seed, n, k, kind)
+    rng = np.random.default_rng(seed)
+    limit = rng.choice([-1.0, 0.3, 1.0, 2.0], size=n, p=[0.1, 0.2, 0.6, 0.1])
+    np.testing.assert_array_equal(hcc.boundaries(Z, limit), hcc_naive.boundaries(Z, limit))
+    start = np.unique(np.r_[0, rng.integers(0, n - 1, size=max(1, n // 7))])
+    np.testing.assert_array_equal(hcc.boundaries(Z, limit, start), hcc_naive.boundaries(Z, limit, start))
+    # starting from HCC's own final clusters changes nothing
+    spans = hcc.clusters(Z)
+    np.testing.assert_array_equal(hcc.boundaries(Z, 1.0, [a for a, _ in spans]), hcc.boundaries(Z))
+
+
+def test_thresholds_are_checked() -> None:
+    Z = trajectory(0, 20, 2, "walk")
+    with pytest.raises(ValueError, match="one value per row"):
+        hcc.boundaries(Z, np.ones(5))
+    with pytest.raises(ValueError, match="start rows must begin at 0"):
+        hcc.boundaries(Z, 1.0, [3, 8])

@@ -148,21 +148,30 @@ def real_take(name: str) -> tuple[np.ndarray, float]:
 
 
 def stability_table(chosen) -> tuple[str, dict[str, tuple[float, float]]]:
+    """Every method sees the same resampled takes and the same three noise draws per take."""
     names = sorted(p.stem for p in (HERE.parent / "tests" / "data").glob("*.bvh"))
+    takes = {}
+    for i, name in enumerate(names):
+        X, fps = real_take(name)
+        draws = [X + np.random.default_rng(seed * 100 + i).normal(scale=0.005, size=X.shape) for seed in range(3)]
+        half = signal.resample_poly(X, 1, 2, axis=0)
+        takes[name] = (fps, reduce(X, fps), reduce(half, fps / 2), [reduce(d, fps) for d in draws], len(X))
     rows, summary = [], {}
-    rng = np.random.default_rng(0)
     for method, (fn, _) in METHODS.items():
         per_s, resampled, noisy = [], [], []
-        for name in names:
-            X, fps = real_take(name)
-            seconds = fn(reduce(X, fps), fps, chosen[method]) / fps
-            half = signal.resample_poly(X, 1, 2, axis=0)
-            at_60 = fn(reduce(half, fps / 2), fps / 2, chosen[method]) / (fps / 2)
-            noise = X + rng.normal(scale=0.005, size=X.shape)
-            with_noise = fn(reduce(noise, fps), fps, chosen[method]) / fps
-            per_s.append(len(seconds) / (len(X) / fps))
+        for fps, Z, Z_half, Z_noisy, frames in takes.values():
+            seconds = fn(Z, fps, chosen[method]) / fps
+            at_60 = fn(Z_half, fps / 2, chosen[method]) / (fps / 2)
+            per_s.append(len(seconds) / (frames / fps))
             resampled.append(evaluate.match(at_60, seconds, STABILITY_TOLERANCE_S).f1)
-            noisy.append(evaluate.match(with_noise, seconds, STABILITY_TOLERANCE_S).f1)
+            noisy.append(
+                np.mean(
+                    [
+                        evaluate.match(fn(z, fps, chosen[method]) / fps, seconds, STABILITY_TOLERANCE_S).f1
+                        for z in Z_noisy
+                    ]
+                )
+            )
         summary[method] = (float(np.mean(resampled)), float(np.mean(noisy)))
         rows.append([
             method, f"{np.mean(per_s):.2f}", f"{min(per_s):.2f} - {max(per_s):.2f}",
@@ -271,7 +280,7 @@ trajectory with prominence at least 5 % of its mean, first and last half second 
 
 Every file in `tests/data/` (120 fps). Stability: F1 between the boundaries (in seconds, tolerance
 1/6 s) of the take and of the same take resampled to 60 fps, or with Gaussian noise (sigma 0.005) added
-to the quaternion features.
+to the quaternion features (mean over three noise draws, the same draws for every method).
 
 {stability}
 

@@ -64,6 +64,37 @@ def to_rotation(values: np.ndarray, mode: str) -> Rotation:
     return Rotation.from_rotvec(unit * angle)
 
 
+def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
+    """Hamilton products of (w, x, y, z) rows."""
+    pw, px, py, pz = p.T
+    qw, qx, qy, qz = q.T
+    return np.stack(
+        [
+            pw * qw - px * qx - py * qy - pz * qz,
+            pw * qx + px * qw + py * qz - pz * qy,
+            pw * qy - px * qz + py * qw + pz * qx,
+            pw * qz + px * qy - py * qx + pz * qw,
+        ],
+        axis=1,
+    )
+
+
+def _euler_quaternions(angles: np.ndarray, order: str) -> np.ndarray:
+    """(w, x, y, z) of Euler angles (columns x, y, z): the first axis of ``order`` is applied first.
+
+    Composed from the three axis rotations directly: an order of magnitude
+    faster than building a scipy ``Rotation`` for long takes.
+    """
+    q = None
+    for axis in order:
+        half = angles[:, "XYZ".index(axis)] / 2
+        step = np.zeros((len(angles), 4))
+        step[:, 0] = np.cos(half)
+        step[:, 1 + "XYZ".index(axis)] = np.sin(half)
+        q = step if q is None else _multiply(step, q)
+    return q
+
+
 def bone_features(values: np.ndarray, mode: str, representation: str = "quaternion") -> np.ndarray:
     """One bone's rotation channels -> continuous feature columns.
 
@@ -76,6 +107,8 @@ def bone_features(values: np.ndarray, mode: str, representation: str = "quaterni
     if representation == "quaternion":
         if mode == "QUATERNION":
             return continuous_quaternions(values)
+        if mode in EULER_ORDERS:
+            return continuous_quaternions(_euler_quaternions(values, mode))
         xyzw = to_rotation(values, mode).as_quat()
         return continuous_quaternions(xyzw[:, [3, 0, 1, 2]])
     if representation == "euler":

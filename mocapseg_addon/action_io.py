@@ -146,26 +146,25 @@ def write_keys(channels: object, block: KeyBlock, first: int, last: int, shift: 
     source's evaluated value is added there, so the piece starts and ends on
     the source's pose.
     """
-    times = block.co[:, 0]
-    inside = (times >= first) & (times <= last)
-    co, left, right = block.co[inside], block.left[inside], block.right[inside]
-    interp = block.interpolation[inside]
-    lt, rt = block.handle_left_type[inside], block.handle_right_type[inside]
-    edges = []
-    if not np.any(times == first):
-        edges.append(0)
-    if not np.any(times == last):
-        edges.append(-1)
-    for where in edges:
-        frame = first if where == 0 else last
+    times = block.co[:, 0]  # sorted, as Blender keeps them
+    lo, hi = np.searchsorted(times, first, "left"), np.searchsorted(times, last, "right")
+    co, left, right = block.co[lo:hi], block.left[lo:hi], block.right[lo:hi]
+    interp = block.interpolation[lo:hi]
+    lt, rt = block.handle_left_type[lo:hi], block.handle_right_type[lo:hi]
+    starts_on_key = len(co) and co[0, 0] == first
+    ends_on_key = len(co) and co[-1, 0] == last
+
+    def with_key(position: int, frame: int) -> None:
+        nonlocal co, left, right, interp, lt, rt
         point = np.array([[frame, block.source.evaluate(frame)]])
-        position = 0 if where == 0 else len(co)
-        co = np.insert(co, position, point, axis=0)
-        left = np.insert(left, position, point, axis=0)
-        right = np.insert(right, position, point, axis=0)
+        co, left, right = (np.insert(a, position, point, axis=0) for a in (co, left, right))
         interp = np.insert(interp, position, interp[0] if len(interp) else BEZIER)
-        lt = np.insert(lt, position, AUTO_CLAMPED)
-        rt = np.insert(rt, position, AUTO_CLAMPED)
+        lt, rt = np.insert(lt, position, AUTO_CLAMPED), np.insert(rt, position, AUTO_CLAMPED)
+
+    if not starts_on_key:
+        with_key(0, first)
+    if not ends_on_key:
+        with_key(len(co), last)
     offset = np.array([shift, 0.0])
     fc = channels.fcurves.new(block.data_path, index=block.index)
     if block.group:
@@ -176,10 +175,11 @@ def write_keys(channels: object, block: KeyBlock, first: int, last: int, shift: 
     points.foreach_set("co", (co + offset).ravel())
     points.foreach_set("handle_left", (left + offset).ravel())
     points.foreach_set("handle_right", (right + offset).ravel())
-    points.foreach_set("interpolation", interp.astype(np.int32))
-    points.foreach_set("handle_left_type", lt.astype(np.int32))
-    points.foreach_set("handle_right_type", rt.astype(np.int32))
-    fc.extrapolation = block.extrapolation
+    points.foreach_set("interpolation", interp)
+    points.foreach_set("handle_left_type", lt)
+    points.foreach_set("handle_right_type", rt)
+    if fc.extrapolation != block.extrapolation:
+        fc.extrapolation = block.extrapolation
     fc.update()
 
 

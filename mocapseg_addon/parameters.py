@@ -19,6 +19,7 @@ class Parameter:
     label: str
     help: str
     choices: tuple[str, ...] = ()
+    labels: tuple[str, ...] = ()  # how the panel shows each choice
     minimum: float | None = None
     maximum: float | None = None
 
@@ -48,8 +49,10 @@ DETECTION = (
         "method",
         "hcc",
         "Method",
-        "hcc: the paper's hierarchical cosine clustering; velocity and curvature: the paper's baselines",
+        "HCC: the paper's hierarchical cosine clustering. HCC+: HCC that also cuts at bends and holds. "
+        "Velocity and Curvature: the paper's baselines",
         choices=METHODS,
+        labels=tuple({"hcc": "HCC (paper)", "hcc+": "HCC+"}.get(m, m.title()) for m in METHODS),
     ),
     Parameter(
         "representation",
@@ -58,6 +61,7 @@ DETECTION = (
         "Rotations as sign-continuous quaternions (robust to Euler wraps and flips) "
         "or as the raw unwrapped Euler angles",
         choices=REPRESENTATIONS,
+        labels=tuple({"quaternion": "Quaternions", "euler": "Euler Angles"}[r] for r in REPRESENTATIONS),
     ),
     Parameter(
         "bones",

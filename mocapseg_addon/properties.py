@@ -10,7 +10,7 @@ from .parameters import ALL, DETECTION, OUTPUT, Parameter
 def bpy_property(p: Parameter):
     """The bpy property for one parameter (enum, bool, int, float or string by its default)."""
     if p.choices:
-        items = [(c, c.replace("_", " ").title() if c.isupper() else c, "") for c in p.choices]
+        items = [(c, label, "") for c, label in zip(p.choices, p.labels or p.choices, strict=True)]
         return bpy.props.EnumProperty(name=p.label, description=p.help, items=items, default=p.default)
     if isinstance(p.default, bool):
         return bpy.props.BoolProperty(name=p.label, description=p.help, default=p.default)

@@ -116,6 +116,17 @@ def test_operator_parameters_override_the_panel(ext, fresh) -> None:
     assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
 
 
+def test_hcc_plus_from_the_panel_setting(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    fresh.mocapseg.method = "hcc+"
+    features, first = reference_features(ext, obj)
+    seg = ext.core.segment(features, scene_fps(fresh), method="hcc+")
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
+    labels = {i.identifier: i.name for i in fresh.mocapseg.bl_rna.properties["method"].enum_items}
+    assert labels["hcc"] == "HCC (paper)" and labels["hcc+"] == "HCC+"
+
+
 def test_user_markers_survive_and_reruns_replace_only_ours(fresh) -> None:
     import_bvh("131_02.bvh")
     fresh.timeline_markers.new("my cue", frame=5)

@@ -1,0 +1,92 @@
+"""Time the add-on's Blender path on a 6250-frame action (Blender as a module, the checkout's code).
+
+    .venvs/dev/bin/python bench/blender_speed.py
+
+A 6250-frame take is written by repeating the motion of CMU 01_01 (31 joints)
+and imported with Blender's BVH importer.  Timed, median of 5 runs:
+read + detect + write markers (``api.segment`` + ``api.write_markers``), the
+read alone with ``foreach_get`` against ``FCurve.evaluate`` per frame, and a
+split into 100 primitive actions (``api.split``).
+"""
+
+from __future__ import annotations
+
+import importlib
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+
+import bpy  # noqa: E402
+import numpy as np  # noqa: E402
+
+import mocapseg_batch  # noqa: E402
+
+FRAMES = 6250
+
+
+def long_take(path: Path) -> None:
+    text = (ROOT / "tests" / "data" / "01_01.bvh").read_text()
+    head, _, motion = text.partition("MOTION")
+    lines = [line for line in motion.strip().splitlines()[2:] if line.strip()]
+    rows = (lines * (FRAMES // len(lines) + 1))[:FRAMES]
+    path.write_text(f"{head}MOTION\nFrames: {FRAMES}\nFrame Time: 0.0083333\n" + "\n".join(rows) + "\n")
+
+
+def median(fn, repeats: int = 5) -> float:
+    times = []
+    for _ in range(repeats):
+        t0 = time.perf_counter()
+        fn()
+        times.append(time.perf_counter() - t0)
+    return statistics.median(times)
+
+
+def main() -> None:
+    mocapseg_batch.load_package()
+    api = importlib.import_module("mocapseg.mocapseg_addon.api")
+    action_io = importlib.import_module("mocapseg.mocapseg_addon.action_io")
+    pose_features = importlib.import_module("mocapseg.mocapseg_addon.pose_features")
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "long.bvh"
+        long_take(path)
+        bpy.ops.wm.read_homefile(use_empty=True)
+        bpy.ops.import_anim.bvh(filepath=str(path), update_scene_fps=True)
+    scene = bpy.context.scene
+    obj = bpy.context.view_layer.objects.active
+    curves = action_io.assigned_fcurves(obj)
+    first, last = action_io.frame_range(obj.animation_data.action)
+    frames = np.arange(first, last + 1)
+
+    def detect():
+        api.write_markers(scene, api.segment(obj, scene=scene))
+
+    def read_fast():
+        pose_features.read(obj)
+
+    def read_evaluate():
+        for fc in curves:
+            np.fromiter((fc.evaluate(f) for f in frames.tolist()), dtype=np.float64, count=len(frames))
+
+    seg = api.segment(obj, scene=scene)
+    cuts = np.linspace(frames[0], frames[-1], 101)[1:-1].round().astype(int).tolist()
+
+    def split():
+        made = api.split(obj, cuts)
+        for action in made:
+            bpy.data.actions.remove(action)
+
+    print(f"{len(frames)} frames x {len(curves)} F-curves, Blender {bpy.app.version_string}")
+    print(f"read + detect + markers: {median(detect):.3f} s  ({seg.boundaries.size} boundaries, k = {seg.components})")
+    fast, slow = median(read_fast), median(read_evaluate, 3)
+    print(f"  of which read (foreach_get): {fast:.3f} s; the same curves with FCurve.evaluate: {slow:.3f} s")
+    print("  engine stages: " + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in seg.timings.items()))
+    print(f"split into {len(cuts) + 1} actions: {median(split, 3):.3f} s")
+
+
+if __name__ == "__main__":
+    main()

@@ -217,7 +217,7 @@ def plots(f1: dict[str, dict[str, float]], scaling: list[tuple[int, float]], per
     ax.axhline(0.9, color="0.4", ls="--", lw=0.8)
     ax.set_ylabel(f"F1 (tolerance {TOLERANCE_FRAMES_AT_60} frames at 60 fps)")
     ax.set_title(f"Semi-synthetic takes, mean of seeds {EVAL_SEEDS[0]}-{EVAL_SEEDS[-1]}")
-    ax.legend(ncols=3, fontsize=8, loc="lower right")
+    ax.legend(ncols=len(names), fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.08), frameon=False)
     fig.tight_layout()
     fig.savefig(HERE / "f1.png", dpi=110)
     plt.close(fig)

@@ -24,14 +24,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 MANIFEST = ROOT / "blender_manifest.toml"
-#: Blender platform -> wheel platform tags it takes
-PLATFORM_TAGS = {
-    "linux-x64": ("manylinux", "linux_x86_64"),
-    "windows-x64": ("win_amd64",),
-    "windows-arm64": ("win_arm64",),
-    "macos-arm64": ("arm64",),
-    "macos-x64": ("macosx_10", "macosx_11", "x86_64"),
-}
 SOURCES = (
     "__init__.py",
     "blender_manifest.toml",
@@ -44,6 +36,7 @@ SOURCES = (
 
 
 def platform_of(wheel: str) -> str:
+    """The Blender platform a wheel file is for, from its platform tag."""
     tag = Path(wheel).stem.split("-")[-1]
     if "manylinux" in tag or tag.startswith("linux"):
         return "linux-x64"

@@ -9,11 +9,13 @@ A cluster is a run of velocities ``s..e``; it covers rows ``s..e+1`` and its
 vector is the least-squares slope of those rows against the row index.
 
 Speed: a heap of adjacent-pair distances with lazy invalidation gives
-O(n log n) merges, and each cluster keeps centred sufficient statistics of
-the rows it *owns* (``s..e``; row ``e+1`` belongs to the next cluster), so a
-merge and a slope each cost O(k).  Centred statistics combine without the
-cancellation that raw prefix sums of ``t * z`` suffer on long takes.
-:mod:`.hcc_naive` is the literal transcription used as the test oracle.
+O(n log n) merges, and each cluster keeps two sums over the rows it *owns*
+(``s..e``; row ``e+1`` belongs to the next cluster): of ``z``, and of
+``(t - s) z`` with time counted from the cluster's own first row, so a merge
+and a slope each cost O(k).  The local origin keeps those sums near the
+data's magnitude, where global prefix sums of ``t * z`` would lose digits to
+cancellation on long takes.  :mod:`.hcc_naive` is the literal transcription
+used as the test oracle; the two return identical boundaries.
 """
 
 from __future__ import annotations

@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import bpy
 
@@ -126,6 +126,7 @@ def split(
     name_template: str = DEFAULTS["name_template"],
     start_at_one: bool = DEFAULTS["start_at_one"],
     nla: bool = DEFAULTS["nla"],
+    progress: Callable[[int, int], None] | None = None,
 ) -> list[bpy.types.Action]:
     """One new action per primitive of ``obj``'s action, cut at ``boundaries`` (frames or a Segmentation).
 
@@ -133,6 +134,7 @@ def split(
     the take without gaps.  Each action has a fake user and a slot for
     ``obj``; with ``nla`` they are also laid out as strips of a new NLA track
     at their original frames.  The source action is left as it is.
+    ``progress(done, total)`` is called after each primitive.
     """
     fcurves = action_io.assigned_fcurves(obj)
     source = obj.animation_data.action
@@ -152,6 +154,8 @@ def split(
         for block in blocks:
             action_io.write_keys(channels, block, a, b, shift)
         made.append((action, slot, a))
+        if progress:
+            progress(len(made), len(pieces))
     if nla:
         _lay_out_nla(obj, source.name, made)
     return [action for action, _, _ in made]

@@ -104,9 +104,19 @@ class MOCAPSEG_OT_split_action(ArmatureActionMixin, bpy.types.Operator):
             if not cuts:
                 seg, _ = self.detect(context)
                 cuts = seg.boundary_frames.tolist()
-            actions = api.split(
-                obj, cuts, name_template=self.name_template, start_at_one=self.start_at_one, nla=self.nla
-            )
+            wm = context.window_manager
+            wm.progress_begin(0, len(cuts) + 1)
+            try:
+                actions = api.split(
+                    obj,
+                    cuts,
+                    name_template=self.name_template,
+                    start_at_one=self.start_at_one,
+                    nla=self.nla,
+                    progress=lambda done, _total: wm.progress_update(done),
+                )
+            finally:
+                wm.progress_end()
         except ActionError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}

@@ -20,11 +20,10 @@ HERE = Path(__file__).resolve().parent
 sys.path[:0] = [str(HERE.parent), str(HERE)]
 
 import speed  # noqa: E402
+import synthetic  # noqa: E402
 
 import core  # noqa: E402
 from core import bvh, evaluate, features  # noqa: E402
-
-SYNTHETIC_REF = ("01_01", "12_01", "13_32")
 
 
 def seconds(X: np.ndarray, fps: float) -> np.ndarray:
@@ -37,7 +36,7 @@ def main() -> None:
     for path in sorted((HERE.parent / "tests" / "data").glob("*.bvh")):
         take = bvh.read(path)
         bones = take.bones()
-        if path.stem in SYNTHETIC_REF:
+        if path.stem in synthetic.REFERENCE_POSE_TAKES:
             bones = [(a[1:], order) for a, order in bones]
         noisy_bones = [(a + rng.normal(scale=np.radians(0.3), size=a.shape), order) for a, order in bones]
         cells = [path.stem]

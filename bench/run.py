@@ -36,7 +36,6 @@ EVAL_SEEDS = (0, 1, 2, 3, 4)
 TUNE_SEEDS = (100, 101)
 TOLERANCE_FRAMES_AT_60 = 10
 STABILITY_TOLERANCE_S = 1 / 6
-SYNTHETIC_REF = ("01_01", "12_01", "13_32")  # files whose frame 0 is a reference pose, not motion
 
 
 # --- methods: each maps a reduced trajectory to boundary rows ---------------------------------
@@ -144,7 +143,7 @@ def regime_table(takes) -> str:
 def real_take(name: str) -> tuple[np.ndarray, float]:
     take = bvh.read(HERE.parent / "tests" / "data" / f"{name}.bvh")
     X = features.stack(take.bones())
-    return (X[1:] if name in SYNTHETIC_REF else X), take.fps
+    return (X[1:] if name in synthetic.REFERENCE_POSE_TAKES else X), take.fps
 
 
 def stability_table(chosen) -> tuple[str, dict[str, tuple[float, float]]]:

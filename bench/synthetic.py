@@ -29,7 +29,8 @@ from core import bvh, features
 ROOT = Path(__file__).resolve().parents[1]
 REGIMES = ("stops", "co-articulated", "any-turn")
 FPS = 60.0
-POSE_TAKES = ("01_01", "12_01", "13_32", "131_01", "131_02", "131_03")  # all 31-joint skeletons
+#: one skeleton family (MotionBuilder-style naming); frame 0 of these files is a reference pose, not motion
+REFERENCE_POSE_TAKES = ("01_01", "12_01", "13_32")
 
 
 @dataclass(frozen=True)
@@ -45,7 +46,7 @@ class Synthetic:
 def pose_pool() -> np.ndarray:
     """Real poses (quaternion features), every 10th frame of the bundled 31-joint takes of one skeleton family."""
     poses = []
-    for name in POSE_TAKES[:3]:  # one skeleton (MotionBuilder-style naming), so poses are comparable
+    for name in REFERENCE_POSE_TAKES:  # one skeleton, so poses are comparable
         take = bvh.read(ROOT / "tests" / "data" / f"{name}.bvh")
         q = features.stack(take.bones())
         poses.append(q[1::10])  # frame 0 is a synthetic reference pose in these files

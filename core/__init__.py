@@ -9,7 +9,7 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.pca`       principal components up to a variance share
 - :mod:`.cosine`    velocities and cosine distance
 - :mod:`.hcc`       hierarchical cosine clustering (the method)
-- :mod:`.hccplus`   HCC cut first at rests and speed dips (beyond the paper)
+- :mod:`.hccplus`   HCC told where the trajectory bends and rests (beyond the paper)
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.evaluate`  precision / recall / F1 against reference boundaries
 - :mod:`.segment`   the whole pipeline, :func:`segment`

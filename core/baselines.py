@@ -40,6 +40,12 @@ def curvature(Z: np.ndarray) -> np.ndarray:
     return np.divide(num, den, out=np.zeros_like(num), where=den > 1e-300)
 
 
+def runs(mask: np.ndarray) -> list[tuple[int, int]]:
+    """The (first, last) index of every run of True in ``mask``."""
+    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
+    return list(zip(edges[::2].tolist(), (edges[1::2] - 1).tolist(), strict=True))
+
+
 def velocity_boundaries(Z: np.ndarray, fraction: float = SPEED_FRACTION) -> np.ndarray:
     """One boundary per run of rows slower than ``fraction`` x mean speed: its slowest row.
 
@@ -49,14 +55,11 @@ def velocity_boundaries(Z: np.ndarray, fraction: float = SPEED_FRACTION) -> np.n
     s = speed(Z)
     rows = _interior(s)
     slow = s[rows] < fraction * s.mean()
-    if not slow.any():
-        return np.empty(0, dtype=np.int64)
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], slow.astype(np.int8), [0]))))
     out = []
-    for start, stop in zip(edges[::2], edges[1::2]):
-        if start == 0 or stop == len(rows):
+    for first, last in runs(slow):
+        if first == 0 or last == len(rows) - 1:
             continue
-        out.append(rows[start + int(np.argmin(s[rows[start:stop]]))])
+        out.append(rows[first + int(np.argmin(s[rows[first : last + 1]]))])
     return np.array(out, dtype=np.int64)
 
 

@@ -32,18 +32,13 @@ import numpy as np
 from scipy import signal
 
 from . import hcc
-from .baselines import curvature, speed
+from .baselines import curvature, runs, speed
 
 REST = 0.12
 BEND = 2.0
 TURN = 0.3
 BEND_GAP_S = 0.2
 REST_GAP_S = 0.1
-
-
-def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
-    edges = np.flatnonzero(np.diff(np.concatenate(([0], mask.astype(np.int8), [0]))))
-    return list(zip(edges[::2], edges[1::2] - 1, strict=True))
 
 
 def bends(Z: np.ndarray, fps: float, bend: float = BEND) -> np.ndarray:
@@ -58,10 +53,10 @@ def holds(Z: np.ndarray, fps: float, rest: float = REST) -> list[tuple[int, int]
     s = speed(Z)
     slow = s < rest * s.mean()
     gap = round(REST_GAP_S * fps)
-    for a, b in _runs(~slow):  # close short gaps between slow runs
+    for a, b in runs(~slow):  # close short gaps between slow runs
         if a > 0 and b < len(s) - 1 and b - a + 1 < gap:
             slow[a : b + 1] = True
-    return _runs(slow)
+    return runs(slow)
 
 
 def boundaries(Z: np.ndarray, fps: float, *, rest: float = REST, bend: float = BEND, turn: float = TURN) -> np.ndarray:

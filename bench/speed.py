@@ -95,6 +95,11 @@ def pipeline_table(repeats: int) -> str:
     return table(header, rows)
 
 
+def heap_only(Z: np.ndarray) -> list[tuple[int, int]]:
+    """HCC's heap loop from single velocities, without the vectorised first phase."""
+    return hcc._one_at_a_time(Z, [1.0] * len(Z), np.arange(len(Z) - 1))
+
+
 def scaling_table(sizes: list[int], repeats: int) -> str:
     rows = []
     previous = None
@@ -106,15 +111,19 @@ def scaling_table(sizes: list[int], repeats: int) -> str:
         b = hcc.boundaries(Z)
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
-        naive = "-"
+        naive = heap = "-"
+        if n <= 100_000:
+            th, spans = median_time(1, heap_only, Z)
+            assert np.array_equal([last for _, last in spans[:-1]], b)
+            heap = f"{th:.2f}"
         if n <= 10_000:
             tn, naive_bounds = median_time(1, hcc_naive.boundaries, Z)
             assert np.array_equal(naive_bounds, b)
             naive = f"{tn:.2f}"
         growth = f"{t / previous:.1f}x" if previous else ""
         previous = t
-        rows.append([f"{n:,}", f"{t:.3f}", f"{t / n * 1e6:.1f}", growth, naive, f"{peak / 2**20:.0f}", b.size])
-    header = ["rows (k=8)", "fast s", "us/row", "growth x10", "naive s", "peak MiB", "boundaries"]
+        rows.append([f"{n:,}", f"{t:.3f}", f"{t / n * 1e6:.1f}", growth, heap, naive, f"{peak / 2**20:.0f}", b.size])
+    header = ["rows (k=8)", "fast s", "us/row", "growth x10", "heap loop only s", "naive s", "peak MiB", "boundaries"]
     return table(header, rows)
 
 

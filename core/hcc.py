@@ -8,14 +8,18 @@ distance is <= 1; when every adjacent distance exceeds 1 (an angle above
 A cluster is a run of velocities ``s..e``; it covers rows ``s..e+1`` and its
 vector is the least-squares slope of those rows against the row index.
 
-Speed: a heap of adjacent-pair distances with lazy invalidation gives
-O(n log n) merges, and each cluster keeps two sums over the rows it *owns*
+Speed comes in two phases.  :mod:`.hcc_batches` first does the merges in
+exact vectorised batches (runs of merges that only use distances known when
+the run starts), while such runs are long.  A heap of adjacent-pair
+distances with lazy invalidation then finishes from the partition reached:
+O(n log n) merges.  Each cluster keeps two sums over the rows it *owns*
 (``s..e``; row ``e+1`` belongs to the next cluster): of ``z``, and of
 ``(t - s) z`` with time counted from the cluster's own first row, so a merge
 and a slope each cost O(k).  The local origin keeps those sums near the
 data's magnitude, where global prefix sums of ``t * z`` would lose digits to
 cancellation on long takes.  :mod:`.hcc_naive` is the literal transcription
-used as the test oracle; the two return identical boundaries.
+used as the test oracle; both phases, alone or together, return identical
+boundaries to it.
 """
 
 from __future__ import annotations
@@ -26,17 +30,18 @@ import operator
 
 import numpy as np
 
+from . import hcc_batches
 from .checks import as_trajectory
 from .cosine import ZERO_NORM, adjacent
 
 
-def _limits(threshold: float | np.ndarray, n: int) -> list[float]:
+def _limits(threshold: float | np.ndarray, n: int) -> np.ndarray:
     if np.ndim(threshold) == 0:
-        return [float(threshold)] * n
+        return np.full(n, float(threshold))
     limits = np.asarray(threshold, dtype=np.float64)
     if limits.shape != (n,):
         raise ValueError(f"threshold must be a number or one value per row ({n}), got shape {limits.shape}")
-    return limits.tolist()
+    return limits
 
 
 def _start_partition(Z: np.ndarray, start: np.ndarray | None) -> np.ndarray:
@@ -61,40 +66,37 @@ def clusters(
     velocities.  Both are for HCC+; the paper's HCC uses neither.
     """
     Z = as_trajectory(Z, name="Z")
-    rows = Z.tolist()
-    m = len(rows) - 1  # number of velocities
-    limit = _limits(threshold, m + 1)
-    starts = _start_partition(Z, start)
+    limit = _limits(threshold, len(Z))
+    starts = hcc_batches.merge(Z, limit, _start_partition(Z, start))
+    return _one_at_a_time(Z, limit.tolist(), starts)
+
+
+def _one_at_a_time(Z: np.ndarray, limit: list[float], starts: np.ndarray) -> list[tuple[int, int]]:
+    """HCC's heap loop from the partition ``starts`` to the end."""
+    m = len(Z) - 1  # number of velocities
+    # a merged slope reads the row just past the merged cluster: always a start, or the last row
+    rows: list[list[float] | None] = [None] * (m + 1)
+    for i, row in zip(starts.tolist(), Z[starts].tolist()):
+        rows[i] = row
+    rows[m] = Z[m].tolist()
     stops = np.append(starts[1:], m)  # where each cluster meets the next: one past its owned rows
-    if start is None:
-        slopes = np.diff(Z, axis=0)  # a single velocity's slope is itself
-    else:
-        sizes = stops - starts
-        sums = np.add.reduceat(Z[:m], starts, axis=0)
-        moments = np.add.reduceat(Z[:m] * (np.arange(m) - np.repeat(starts, sizes))[:, None], starts, axis=0)
-        h = sizes[:, None] / 2.0
-        slopes = (moments + h * (Z[stops] - sums)) * (12.0 / ((sizes + 1) * sizes * (sizes + 2)))[:, None]
+    sums, moments, slopes = hcc_batches.partition_sums(Z, starts)
     # right[a]: distance from the cluster starting at a to the next one; the
     # heap holds (distance, a) for pairs that may merge, and an entry is
     # current iff it equals right[a] (None once a has been absorbed)
     gaps = [*adjacent(slopes).tolist(), math.inf]
     norms = np.linalg.norm(slopes, axis=1).tolist()
     # Per cluster, over its owned rows s..e: the sum of z (total), and the sum
-    # of (t - s) z with t counted from the cluster's own start s (moment; None
-    # for singletons, where it is 0).  A local origin keeps magnitudes near the data's.
-    if start is None:  # singletons: the cluster starting at s is velocity s
-        slope, norm, right, total = slopes.tolist(), norms, gaps, rows[:m]
-        moment: list[list[float] | None] = [None] * m
-        end, nxt, prv = list(range(m)), list(range(1, m + 1)), list(range(-1, m - 1))
-    else:
-        slope, norm, right, total, moment = [None] * m, [0.0] * m, [None] * m, [None] * m, [None] * m
-        end, nxt, prv = [0] * m, [m] * m, [-1] * m
-        previous = -1
-        columns = zip(starts.tolist(), stops.tolist(), gaps, slopes.tolist(), norms, sums.tolist(), moments.tolist())
-        for a, stop, d, v, nv, su, mo in columns:
-            slope[a], norm[a], right[a], total[a], end[a], nxt[a], prv[a] = v, nv, d, su, stop - 1, stop, previous
-            moment[a] = mo if stop - a > 1 else None
-            previous = a
+    # of (t - s) z with t counted from the cluster's own start s (moment).
+    # A local origin keeps magnitudes near the data's.
+    slope, norm, right, total, moment = [None] * m, [0.0] * m, [None] * m, [None] * m, [None] * m
+    end, nxt, prv = [0] * m, [m] * m, [-1] * m
+    previous = -1
+    columns = zip(starts.tolist(), stops.tolist(), gaps, slopes.tolist(), norms, sums.tolist(), moments.tolist())
+    for a, stop, d, v, nv, su, mo in columns:
+        slope[a], norm[a], right[a], total[a], moment[a] = v, nv, d, su, mo
+        end[a], nxt[a], prv[a] = stop - 1, stop, previous
+        previous = a
     zero, mul, hypot = ZERO_NORM, operator.mul, math.hypot
 
     heap = [(d, a) for a, stop, d in zip(starts.tolist(), stops.tolist(), gaps) if d <= limit[stop]]
@@ -112,15 +114,7 @@ def clusters(
         na = b - a  # rows a owns: a..b-1
         n = e - a + 1
         sa, sb = total[a], total[b]
-        ma, mb = moment[a], moment[b]
-        if ma is None and mb is None:
-            mo = [na * y for y in sb]
-        elif mb is None:
-            mo = [p + na * y for p, y in zip(ma, sb)]
-        elif ma is None:
-            mo = [q + na * y for q, y in zip(mb, sb)]
-        else:
-            mo = [p + q + na * y for p, q, y in zip(ma, mb, sb)]
+        mo = [p + q + na * y for p, q, y in zip(moment[a], moment[b], sb)]
         su = [x + y for x, y in zip(sa, sb)]
         scale = 12.0 / ((n + 1) * n * (n + 2))
         h = n / 2.0

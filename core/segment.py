@@ -78,7 +78,10 @@ def segment(
     if method not in METHODS:
         raise ValueError(f"unknown method {method!r}; expected one of {', '.join(METHODS)}")
     t0 = time.perf_counter()
-    filtered = lowpass(X, fps, cutoff_hz, filter_order)
+    # channels that never change carry no motion (CMU files hold many): they
+    # would filter to themselves and add no variance, so they are left out
+    moving = np.flatnonzero((X != X[0]).any(axis=0))
+    filtered = lowpass(X[:, moving] if moving.size else X[:, :1], fps, cutoff_hz, filter_order)
     t1 = time.perf_counter()
     reduction = reduce(filtered, variance)
     t2 = time.perf_counter()

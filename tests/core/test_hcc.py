@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import core
-from core import bvh, features, hcc, hcc_naive
+from core import bvh, features, hcc, hcc_batches, hcc_naive
 from testdata import BVH_FILES
 
 
@@ -116,3 +116,42 @@ def test_thresholds_are_checked() -> None:
         hcc.boundaries(Z, np.ones(5))
     with pytest.raises(ValueError, match="start rows must begin at 0"):
         hcc.boundaries(Z, 1.0, [3, 8])
+
+
+def batches_alone(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None) -> np.ndarray:
+    """Boundaries from the vectorised phase run to the end, without the heap loop finishing it."""
+    limit = np.broadcast_to(np.asarray(threshold, dtype=np.float64), (len(Z),))
+    starts = np.arange(len(Z) - 1) if start is None else np.unique(start)
+    return hcc_batches.merge(Z, limit, starts, min_batch=0)[1:]
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(3, 300),
+    k=st.integers(1, 6),
+    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
+)
+def test_batched_merges_alone_equal_the_oracle(seed: int, n: int, k: int, kind: str) -> None:
+    Z = trajectory(seed, n, k, kind)
+    rng = np.random.default_rng(seed)
+    np.testing.assert_array_equal(batches_alone(Z), hcc_naive.boundaries(Z))
+    limit = rng.choice([-1.0, 0.3, 1.0, 2.0], size=n, p=[0.1, 0.2, 0.6, 0.1])
+    start = np.unique(np.r_[0, rng.integers(0, n - 1, size=max(1, n // 7))])
+    np.testing.assert_array_equal(batches_alone(Z, limit, start), hcc_naive.boundaries(Z, limit, start))
+
+
+@pytest.mark.parametrize("path", BVH_FILES[:4], ids=lambda p: p.name)
+def test_batched_merges_alone_equal_the_oracle_on_real_takes(path) -> None:
+    take = bvh.read(path)
+    Z = core.segment(features.stack(take.bones(), "quaternion"), take.fps).trajectory
+    np.testing.assert_array_equal(batches_alone(Z), hcc_naive.boundaries(Z))
+
+
+def test_the_heap_loop_takes_over_from_a_partial_batched_run() -> None:
+    """Stopping the batches early leaves a partition HCC passes through; the heap loop finishes it exactly."""
+    Z = trajectory(11, 3000, 4, "smooth")
+    for min_batch in (0, 12, 1e9):  # batches to the end, the default switch, heap loop only
+        starts = hcc_batches.merge(Z, np.ones(len(Z)), np.arange(len(Z) - 1), min_batch=min_batch)
+        spans = hcc._one_at_a_time(Z, [1.0] * len(Z), starts)
+        np.testing.assert_array_equal([b for _, b in spans[:-1]], hcc_naive.boundaries(Z))

@@ -224,3 +224,13 @@ def test_curvature_baseline_finds_corners_between_curved_strokes() -> None:
 def test_hcc_cuts_reversals_but_merges_right_angles() -> None:
     Z = minimum_jerk_strokes([(0, 0), (1, 0), (1, 1), (0, 1)], 60, bend=0.1)
     np.testing.assert_array_equal(core.hcc.boundaries(Z), [120])  # the only turn above 90 degrees
+
+
+def test_channels_that_never_move_change_nothing() -> None:
+    """Constant channels (CMU files hold many) are left out of filter and PCA without changing the result."""
+    take = bvh.read(BVH_FILES[0])
+    X = features.stack(take.bones(), "quaternion")
+    padded = np.c_[np.full((len(X), 3), 0.25), X, np.zeros((len(X), 2))]
+    a, b = core.segment(X, take.fps), core.segment(padded, take.fps)
+    assert a.components == b.components
+    np.testing.assert_array_equal(a.boundaries, b.boundaries)

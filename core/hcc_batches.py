@@ -1,0 +1,221 @@
+"""HCC's merges in exact vectorised batches: the fast first phase of :mod:`.hcc`.
+
+HCC merges the adjacent pair with the smallest distance, one at a time.  Its
+merge order holds long runs of merges that only use distances already known
+when the run starts, and such a run can be done at once with numpy.  Each
+batch here
+
+1. takes the smallest distances (every tie included) in the order HCC takes
+   them, smallest first and lowest position on ties;
+2. sets aside, in that order, every pair that shares a cluster with an
+   earlier accepted one (HCC would find it stale), and stops before the first
+   pair whose fate depends on one set aside only later;
+3. merges every accepted pair and computes the distances each merge creates,
+   with its neighbours as they stand at that moment of HCC's order;
+4. commits the longest prefix of accepted merges that no created distance,
+   while it is still current, undercuts (a tie counts as undercutting).
+
+Up to that prefix HCC's own order would make exactly these merges, so the
+clusters are identical.  Late in a take runs get short (the created distances
+keep undercutting), a batch then costs more than it saves, and :func:`merge`
+returns the partition it has reached for :mod:`.hcc`'s heap loop to finish.
+
+State lives in arrays indexed by a cluster's first velocity ``a``: sums over
+the rows the cluster owns (``a..e``; row ``e + 1`` belongs to the next one) of
+``z`` and of ``(t - a) z``, its slope and the slope's norm, its last velocity,
+its neighbours, and ``key[a]``, the distance to the next cluster if they may
+merge (else inf).  Only the smallest keys are scanned each batch: a pool holds
+every key below ``tau``, refilled from the whole array when it runs low.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .cosine import ZERO_NORM, adjacent
+
+#: stop batching once a moving average of committed merges per batch falls below this
+MIN_BATCH = 12
+_TINY = 1e-300
+_MAXF = float(np.finfo(np.float64).max)
+
+
+def partition_sums(Z: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per cluster of the partition ``starts``: sum of ``z`` and of ``(t - s) z`` over its owned rows, and its slope."""
+    m = len(Z) - 1
+    stops = np.append(starts[1:], m)
+    sizes = stops - starts
+    if sizes.max() == 1:  # singletons: the slope of a single velocity is itself
+        return Z[:m].copy(), np.zeros_like(Z[:m]), np.diff(Z, axis=0)
+    sums = np.add.reduceat(Z[:m], starts, axis=0)
+    moments = np.add.reduceat(Z[:m] * (np.arange(m) - np.repeat(starts, sizes))[:, None], starts, axis=0)
+    # least-squares slope of rows s..stop: sum of (t - centre) z over sum of (t - centre)^2
+    scale = 12.0 / ((sizes + 1) * sizes * (sizes + 2))
+    slopes = (moments + sizes[:, None] / 2.0 * (Z[stops] - sums)) * scale[:, None]
+    return sums, moments, slopes
+
+
+def _distances(u: np.ndarray, nu: np.ndarray, v: np.ndarray, nv: np.ndarray) -> np.ndarray:
+    """Row-wise cosine distance from known norms; exactly 1 where either norm is ~0."""
+    d = 1.0 - np.einsum("ij,ij->i", u, v) / np.maximum(nu * nv, _TINY)
+    d[np.minimum(nu, nv) < ZERO_NORM] = 1.0
+    return d
+
+
+def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float = MIN_BATCH) -> np.ndarray:
+    """Run HCC's merges in batches from the partition ``starts``; return the partition reached.
+
+    ``limit[row]`` is the largest distance at which two clusters meeting at
+    ``row`` may merge.  The result is a partition HCC itself passes through,
+    so continuing from it one merge at a time gives HCC's clusters.
+    """
+    n, k = Z.shape
+    m = n - 1
+    limit = limit.copy()
+    limit[0] = limit[m] = -np.inf  # no two clusters meet at the first or last row
+    stops = np.append(starts[1:], m)
+    S, M, slopes = partition_sums(Z, starts)
+    sums = np.zeros((m + 1, 2 * k))  # row a: sum of z | sum of (t - a) z; row m is a blank sentinel
+    sums[starts, :k], sums[starts, k:] = S, M
+    vecs = np.zeros((m + 1, k + 1))  # row a: slope | its norm
+    vecs[starts, :k] = slopes
+    vecs[starts, k] = np.sqrt(np.einsum("ij,ij->i", slopes, slopes))
+    gaps = np.append(adjacent(slopes), np.inf)
+    gaps[gaps > limit[stops]] = np.inf
+    key = np.full(m + 1, np.inf)
+    key[starts] = gaps
+    end = np.zeros(m + 1, np.int64)
+    end[starts] = stops - 1
+    nxt = np.full(m + 1, m, np.int64)
+    nxt[starts] = stops
+    prv = np.full(m + 1, -1, np.int64)
+    prv[starts[1:]] = starts[:-1]
+    count = np.arange(m + 3, dtype=np.float64)
+    with np.errstate(divide="ignore"):
+        factor = 12.0 / ((count + 1) * count * (count + 2))  # slope over n rows: 12 / ((n+1) n (n+2))
+    half = count / 2.0
+
+    none = m + 2  # "not in this batch" in the rank scratch arrays
+    rank, rank_a, rank_b = (np.full(m + 1, none, np.int64) for _ in range(3))
+    accepted = np.zeros(none + 1, bool)
+    rejected = np.zeros(none + 1, bool)
+    ar = np.arange(m + 2)
+    inpool = np.zeros(m + 1, bool)
+    pool = np.empty(0, np.int64)
+    tau = -np.inf
+    want = 32  # candidates per batch, adapted to what the last batch committed
+    rate = 4.0 * MIN_BATCH  # a moving average of merges committed per batch
+    inf = np.inf
+    while rate >= min_batch:
+        kp = key[pool]
+        if pool.size > 8 * want:  # mostly stale entries: compact
+            keep = kp < tau
+            inpool[pool[~keep]] = False
+            pool, kp = pool[keep], kp[keep]
+        cval = np.partition(kp, want - 1)[want - 1] if pool.size > want else (kp.max() if pool.size else inf)
+        if cval >= tau:
+            if tau == inf:  # the pool holds every finite key
+                cval = _MAXF
+            else:  # fewer than `want` keys below tau: refill from the whole array
+                live = np.flatnonzero(key < inf)
+                if live.size == 0:
+                    break
+                inpool[pool] = False
+                size = 4 * want
+                if live.size <= size:
+                    pool, tau = live, inf
+                else:
+                    kl = key[live]
+                    t = np.partition(kl, size)[size]
+                    pool, tau = live[kl <= t], np.nextafter(t, inf)
+                inpool[pool] = True
+                continue
+        sel = kp <= cval
+        if not sel.any():
+            break
+        cand, ck = pool[sel], kp[sel]
+        order = np.lexsort((cand, ck))  # HCC's order: distance, then position
+        cand, ck = cand[order], ck[order]
+
+        # 2. greedy in that order: a pair is stale once a neighbour pair before it merges
+        L = cand.size
+        r = ar[:L]
+        rank[cand] = r
+        left, right = rank[prv[cand]], rank[nxt[cand]]
+        rank[cand] = none
+        lo_l, lo_r = left < r, right < r
+        acc = ~(lo_l | lo_r)
+        for _ in range(5):
+            accepted[:L] = acc
+            rej = (lo_l & accepted[left]) | (lo_r & accepted[right])
+            und = ~(acc | rej)
+            cut = int(und.argmax()) if und.any() else L
+            if cut == L:
+                break
+            rejected[:L] = rej
+            acc = acc | (und & (~lo_l | rejected[left]) & (~lo_r | rejected[right]))
+        accepted[:L] = False
+        rejected[:L] = False
+        take = acc[:cut]
+        A, D = cand[:cut][take], ck[:cut][take]
+        K = A.size
+
+        # 3. merge b into a: b's rows sit (b - a) steps after a's origin
+        B = nxt[A]
+        E = end[B]
+        SB = sums[B]
+        Sn = sums[A] + SB
+        Sn[:, k:] += (B - A)[:, None] * SB[:, :k]
+        rows = E - A + 1
+        new = np.empty((K, k + 1))
+        sl = new[:, :k]
+        np.multiply(Sn[:, k:] + half[rows][:, None] * (Z[E + 1] - Sn[:, :k]), factor[rows][:, None], out=sl)
+        new[:, k] = np.sqrt(np.einsum("ij,ij->i", sl, sl))
+        # the distances merge i creates: left neighbour (L, i) and right (i, R), each
+        # against the neighbour's merged slope if that neighbour merged earlier in the batch
+        rk = ar[:K]
+        rank_a[A] = rk
+        rank_b[B] = rk
+        Lf, Rg = prv[A], nxt[B]
+        idx = np.concatenate([rank_b[Lf], rank_a[Rg]])  # the neighbour's own merge in this batch, if any
+        rank_a[A] = none
+        rank_b[B] = none
+        rk2 = np.concatenate([rk, rk])
+        other = vecs[np.concatenate([Lf, Rg])]
+        earlier = idx < rk2
+        if earlier.any():
+            other[earlier] = new[idx[earlier]]
+        mine = np.concatenate([new, new])
+        d = _distances(other[:, :k], other[:, k], mine[:, :k], mine[:, k])
+        d[d > limit[np.concatenate([A, Rg])]] = inf  # may not merge (or no neighbour: limit -inf)
+
+        # 4. a created distance is current from its merge until that neighbour merges
+        first = np.maximum(np.searchsorted(D, d), rk2 + 1)  # first later merge it would undercut
+        bad = first <= np.where(idx > rk2, np.minimum(idx, K - 1), K - 1)
+        Lc = int(first[bad].min()) if bad.any() else K
+
+        a_c, b_c = A[:Lc], B[:Lc]
+        sums[a_c] = Sn[:Lc]
+        vecs[a_c] = new[:Lc]
+        end[a_c] = E[:Lc]
+        after = Rg[:Lc]
+        nxt[a_c] = after
+        prv[after] = a_c
+        key[b_c] = inf
+        # each side's final distance is the last one created there by a committed merge
+        il, ir, rc = idx[:Lc], idx[K : K + Lc], rk[:Lc]
+        dl, dr = d[:K], d[K:]
+        key[a_c] = np.where((ir > rc) & (ir < Lc), dl[np.minimum(ir, K - 1)], dr[:Lc])
+        before = prv[a_c]
+        key[before] = np.where((il > rc) & (il < Lc), dr[np.minimum(il, K - 1)], dl[:Lc])
+        key[m] = inf  # `before` is -1 for the first cluster
+        touched = np.concatenate([a_c, before])
+        fresh = touched[(key[touched] < tau) & ~inpool[touched]]
+        if fresh.size:
+            inpool[fresh] = True
+            pool = np.concatenate([pool, fresh])
+        want = min(max(32, 2 * Lc), 1 << 15)
+        rate = 0.75 * rate + 0.25 * Lc
+    # a live cluster is its left neighbour's next (retired ones keep stale links)
+    later = np.arange(1, m)
+    return np.r_[0, later[nxt[prv[later]] == later]]

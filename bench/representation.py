@@ -44,7 +44,7 @@ def main() -> None:
             X = features.stack(bones, rep)
             seg = core.segment(X, take.fps)
             base = seg.boundaries / take.fps
-            half = seconds(signal.resample_poly(X, 1, 2, axis=0), take.fps / 2)
+            half = seconds(signal.resample_poly(X, 1, 2, axis=0, padtype="line"), take.fps / 2)
             noisy = seconds(features.stack(noisy_bones, rep), take.fps)
             f_half = evaluate.match(half, base, 1 / 6).f1
             f_noise = evaluate.match(noisy, base, 1 / 6).f1

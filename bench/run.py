@@ -153,7 +153,9 @@ def stability_table(chosen) -> tuple[str, dict[str, tuple[float, float]]]:
     for i, name in enumerate(names):
         X, fps = real_take(name)
         draws = [X + np.random.default_rng(seed * 100 + i).normal(scale=0.005, size=X.shape) for seed in range(3)]
-        half = signal.resample_poly(X, 1, 2, axis=0)
+        # anti-aliased to 60 fps; the edges are extended along a line, since scipy's
+        # default zero padding would invent a fast movement at both ends of every take
+        half = signal.resample_poly(X, 1, 2, axis=0, padtype="line")
         takes[name] = (fps, reduce(X, fps), reduce(half, fps / 2), [reduce(d, fps) for d in draws], len(X))
     rows, summary = [], {}
     for method, (fn, _) in METHODS.items():
@@ -280,6 +282,9 @@ trajectory with prominence at least 5 % of its mean, first and last half second 
 Every file in `tests/data/` (120 fps). Stability: F1 between the boundaries (in seconds, tolerance
 1/6 s) of the take and of the same take resampled to 60 fps, or with Gaussian noise (sigma 0.005) added
 to the quaternion features (mean over three noise draws, the same draws for every method).
+The resampling is `scipy.signal.resample_poly` with the edges extended along a line
+(`padtype="line"`): its default zero padding invents a fast movement at both ends of every take,
+which the methods then cut (with it, 120 vs 60 fps F1 was HCC 0.926, HCC+ 0.905, curvature 0.967).
 
 {stability}
 

@@ -8,8 +8,7 @@ batch here
 1. takes the smallest distances (every tie included) in the order HCC takes
    them, smallest first and lowest position on ties;
 2. sets aside, in that order, every pair that shares a cluster with an
-   earlier accepted one (HCC would find it stale), and stops before the first
-   pair whose fate depends on one set aside only later;
+   earlier accepted one (HCC would find it stale);
 3. merges every accepted pair and computes the distances each merge creates,
    with its neighbours as they stand at that moment of HCC's order;
 4. commits the longest prefix of accepted merges that no created distance,
@@ -62,6 +61,33 @@ def _distances(u: np.ndarray, nu: np.ndarray, v: np.ndarray, nv: np.ndarray) -> 
     return d
 
 
+def _run_lengths(b: np.ndarray) -> np.ndarray:
+    """Length of the run of Trues ending at each index of ``b``."""
+    c = np.cumsum(b)
+    return c - np.maximum.accumulate(np.where(b, 0, c))
+
+
+def _first_come(cand: np.ndarray, nxt: np.ndarray) -> np.ndarray:
+    """Which pairs ``(a, nxt[a])``, taken in the order of ``cand``, share no cluster with an earlier taken one.
+
+    Conflicts only join neighbouring pairs, so the candidates form paths, and
+    on a path the greedy choice has a closed form: a pair is taken iff the
+    chains of ever-earlier pairs leading away from it on each side both have
+    even length (the far end of a chain is taken, the next one not, ...).
+    """
+    L = cand.size
+    pos = np.argsort(cand)  # position order; pos[j] is the rank of the j-th candidate by position
+    by_pos = cand[pos]
+    adj = nxt[by_pos[:-1]] == by_pos[1:]
+    chain_left = np.zeros(L, np.int64)
+    chain_left[1:] = _run_lengths(adj & (pos[:-1] < pos[1:]))
+    chain_right = np.zeros(L, np.int64)
+    chain_right[:-1] = _run_lengths((adj & (pos[1:] < pos[:-1]))[::-1])[::-1]
+    taken = np.empty(L, bool)
+    taken[pos] = ((chain_left | chain_right) & 1) == 0
+    return taken
+
+
 def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float = MIN_BATCH) -> np.ndarray:
     """Run HCC's merges in batches from the partition ``starts``; return the partition reached.
 
@@ -96,9 +122,7 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
     half = count / 2.0
 
     none = m + 2  # "not in this batch" in the rank scratch arrays
-    rank, rank_a, rank_b = (np.full(m + 1, none, np.int64) for _ in range(3))
-    accepted = np.zeros(none + 1, bool)
-    rejected = np.zeros(none + 1, bool)
+    rank_a, rank_b = np.full(m + 1, none, np.int64), np.full(m + 1, none, np.int64)
     ar = np.arange(m + 2)
     inpool = np.zeros(m + 1, bool)
     pool = np.empty(0, np.int64)
@@ -137,27 +161,9 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
         order = np.lexsort((cand, ck))  # HCC's order: distance, then position
         cand, ck = cand[order], ck[order]
 
-        # 2. greedy in that order: a pair is stale once a neighbour pair before it merges
-        L = cand.size
-        r = ar[:L]
-        rank[cand] = r
-        left, right = rank[prv[cand]], rank[nxt[cand]]
-        rank[cand] = none
-        lo_l, lo_r = left < r, right < r
-        acc = ~(lo_l | lo_r)
-        for _ in range(5):
-            accepted[:L] = acc
-            rej = (lo_l & accepted[left]) | (lo_r & accepted[right])
-            und = ~(acc | rej)
-            cut = int(und.argmax()) if und.any() else L
-            if cut == L:
-                break
-            rejected[:L] = rej
-            acc = acc | (und & (~lo_l | rejected[left]) & (~lo_r | rejected[right]))
-        accepted[:L] = False
-        rejected[:L] = False
-        take = acc[:cut]
-        A, D = cand[:cut][take], ck[:cut][take]
+        # 2. in that order a pair is stale once a pair sharing one of its clusters has merged
+        acc = _first_come(cand, nxt)
+        A, D = cand[acc], ck[acc]
         K = A.size
 
         # 3. merge b into a: b's rows sit (b - a) steps after a's origin

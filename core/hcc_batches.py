@@ -63,7 +63,7 @@ def _distances(u: np.ndarray, nu: np.ndarray, v: np.ndarray, nv: np.ndarray) -> 
 
 def _run_lengths(b: np.ndarray) -> np.ndarray:
     """Length of the run of Trues ending at each index of ``b``."""
-    c = np.cumsum(b)
+    c = np.add.accumulate(b, dtype=np.intp)
     return c - np.maximum.accumulate(np.where(b, 0, c))
 
 
@@ -79,12 +79,14 @@ def _first_come(cand: np.ndarray, nxt: np.ndarray) -> np.ndarray:
     pos = np.argsort(cand)  # position order; pos[j] is the rank of the j-th candidate by position
     by_pos = cand[pos]
     adj = nxt[by_pos[:-1]] == by_pos[1:]
-    chain_left = np.zeros(L, np.int64)
-    chain_left[1:] = _run_lengths(adj & (pos[:-1] < pos[1:]))
-    chain_right = np.zeros(L, np.int64)
-    chain_right[:-1] = _run_lengths((adj & (pos[1:] < pos[:-1]))[::-1])[::-1]
+    earlier = pos[:-1] < pos[1:]
+    # one pass for both sides: chains leading left in b[:L], chains leading right reversed in b[L:]
+    b = np.zeros(2 * L, bool)
+    b[1:L] = adj & earlier
+    b[2 * L - 1 : L : -1] = adj & ~earlier
+    chains = _run_lengths(b)
     taken = np.empty(L, bool)
-    taken[pos] = ((chain_left | chain_right) & 1) == 0
+    taken[pos] = ((chains[:L] | chains[2 * L - 1 : L - 1 : -1]) & 1) == 0
     return taken
 
 
@@ -155,7 +157,7 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
                 inpool[pool] = True
                 continue
         sel = kp <= cval
-        if not sel.any():
+        if not np.count_nonzero(sel):
             break
         cand, ck = pool[sel], kp[sel]
         order = np.lexsort((cand, ck))  # HCC's order: distance, then position
@@ -169,13 +171,14 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
         # 3. merge b into a: b's rows sit (b - a) steps after a's origin
         B = nxt[A]
         E = end[B]
-        SB = sums[B]
-        Sn = sums[A] + SB
+        SB = sums.take(B, axis=0)
+        Sn = sums.take(A, axis=0) + SB
         Sn[:, k:] += (B - A)[:, None] * SB[:, :k]
         rows = E - A + 1
         new = np.empty((K, k + 1))
         sl = new[:, :k]
-        np.multiply(Sn[:, k:] + half[rows][:, None] * (Z[E + 1] - Sn[:, :k]), factor[rows][:, None], out=sl)
+        past = Z.take(E + 1, axis=0)  # the row just past the merged cluster
+        np.multiply(Sn[:, k:] + half[rows][:, None] * (past - Sn[:, :k]), factor[rows][:, None], out=sl)
         new[:, k] = np.sqrt(np.einsum("ij,ij->i", sl, sl))
         # the distances merge i creates: left neighbour (L, i) and right (i, R), each
         # against the neighbour's merged slope if that neighbour merged earlier in the batch
@@ -187,10 +190,10 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
         rank_a[A] = none
         rank_b[B] = none
         rk2 = np.concatenate([rk, rk])
-        other = vecs[np.concatenate([Lf, Rg])]
+        other = vecs.take(np.concatenate([Lf, Rg]), axis=0)
         earlier = idx < rk2
-        if earlier.any():
-            other[earlier] = new[idx[earlier]]
+        if np.count_nonzero(earlier):
+            other[earlier] = new.take(idx[earlier], axis=0)
         mine = np.concatenate([new, new])
         d = _distances(other[:, :k], other[:, k], mine[:, :k], mine[:, k])
         d[d > limit[np.concatenate([A, Rg])]] = inf  # may not merge (or no neighbour: limit -inf)
@@ -198,7 +201,7 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
         # 4. a created distance is current from its merge until that neighbour merges
         first = np.maximum(np.searchsorted(D, d), rk2 + 1)  # first later merge it would undercut
         bad = first <= np.where(idx > rk2, np.minimum(idx, K - 1), K - 1)
-        Lc = int(first[bad].min()) if bad.any() else K
+        Lc = int(first[bad].min()) if np.count_nonzero(bad) else K
 
         a_c, b_c = A[:Lc], B[:Lc]
         sums[a_c] = Sn[:Lc]

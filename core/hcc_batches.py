@@ -45,7 +45,7 @@ def partition_sums(Z: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.nd
     stops = np.append(starts[1:], m)
     sizes = stops - starts
     if sizes.max() == 1:  # singletons: the slope of a single velocity is itself
-        return Z[:m].copy(), np.zeros_like(Z[:m]), np.diff(Z, axis=0)
+        return Z[:m], np.zeros_like(Z[:m]), np.diff(Z, axis=0)
     sums = np.add.reduceat(Z[:m], starts, axis=0)
     moments = np.add.reduceat(Z[:m] * (np.arange(m) - np.repeat(starts, sizes))[:, None], starts, axis=0)
     # least-squares slope of rows s..stop: sum of (t - centre) z over sum of (t - centre)^2
@@ -97,16 +97,21 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
     ``row`` may merge.  The result is a partition HCC itself passes through,
     so continuing from it one merge at a time gives HCC's clusters.
     """
+    Z = np.ascontiguousarray(Z)  # row gathers (take) would copy a strided Z every batch
     n, k = Z.shape
     m = n - 1
     limit = limit.copy()
     limit[0] = limit[m] = -np.inf  # no two clusters meet at the first or last row
     stops = np.append(starts[1:], m)
-    S, M, slopes = partition_sums(Z, starts)
     sums = np.zeros((m + 1, 2 * k))  # row a: sum of z | sum of (t - a) z; row m is a blank sentinel
-    sums[starts, :k], sums[starts, k:] = S, M
     vecs = np.zeros((m + 1, k + 1))  # row a: slope | its norm
-    vecs[starts, :k] = slopes
+    if starts.size == m:  # single velocities, written in place: long takes need the memory
+        sums[:m, :k] = Z[:m]
+        slopes = np.subtract(Z[1:], Z[:-1], out=vecs[:m, :k])
+    else:
+        S, M, slopes = partition_sums(Z, starts)
+        sums[starts, :k], sums[starts, k:] = S, M
+        vecs[starts, :k] = slopes
     vecs[starts, k] = np.sqrt(np.einsum("ij,ij->i", slopes, slopes))
     gaps = np.append(adjacent(slopes), np.inf)
     gaps[gaps > limit[stops]] = np.inf

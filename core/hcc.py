@@ -8,9 +8,10 @@ distance is <= 1; when every adjacent distance exceeds 1 (an angle above
 A cluster is a run of velocities ``s..e``; it covers rows ``s..e+1`` and its
 vector is the least-squares slope of those rows against the row index.
 
-Speed comes in two phases.  :mod:`.hcc_batches` first does the merges in
-exact vectorised batches (runs of merges that only use distances known when
-the run starts), while such runs are long.  A heap of adjacent-pair
+Speed comes in two phases.  On takes of ``hcc_batches.MIN_ROWS`` rows or
+more, :mod:`.hcc_batches` first does the merges in exact vectorised batches
+(runs of merges that only use distances known when the run starts), while
+such runs are long.  A heap of adjacent-pair
 distances with lazy invalidation then finishes from the partition reached:
 O(n log n) merges.  Each cluster keeps two sums over the rows it *owns*
 (``s..e``; row ``e+1`` belongs to the next cluster): of ``z``, and of
@@ -67,7 +68,9 @@ def clusters(
     """
     Z = as_trajectory(Z, name="Z")
     limit = _limits(threshold, len(Z))
-    starts = hcc_batches.merge(Z, limit, _start_partition(Z, start))
+    starts = _start_partition(Z, start)
+    if len(Z) >= hcc_batches.MIN_ROWS:
+        starts = hcc_batches.merge(Z, limit, starts)
     return _one_at_a_time(Z, limit.tolist(), starts)
 
 

@@ -33,8 +33,11 @@ import numpy as np
 
 from .cosine import ZERO_NORM, adjacent
 
+#: takes shorter than this go straight to the heap loop: their runs are too short to pay for batches
+MIN_ROWS = 2000
 #: stop batching once a moving average of committed merges per batch falls below this
 MIN_BATCH = 12
+_FIRST_WANT = 128  # candidates in the first batch
 _TINY = 1e-300
 _MAXF = float(np.finfo(np.float64).max)
 
@@ -134,8 +137,8 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
     inpool = np.zeros(m + 1, bool)
     pool = np.empty(0, np.int64)
     tau = -np.inf
-    want = 32  # candidates per batch, adapted to what the last batch committed
-    rate = 4.0 * MIN_BATCH  # a moving average of merges committed per batch
+    want = _FIRST_WANT  # candidates per batch, adapted to what the last batch committed
+    rate = 2.0 * MIN_BATCH  # a moving average of merges committed per batch
     inf = np.inf
     while rate >= min_batch:
         kp = key[pool]

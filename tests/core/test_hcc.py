@@ -151,7 +151,11 @@ def test_batched_merges_alone_equal_the_oracle_on_real_takes(path) -> None:
 def test_the_heap_loop_takes_over_from_a_partial_batched_run() -> None:
     """Stopping the batches early leaves a partition HCC passes through; the heap loop finishes it exactly."""
     Z = trajectory(11, 3000, 4, "smooth")
-    for min_batch in (0, 12, 1e9):  # batches to the end, the default switch, heap loop only
+    want = hcc_naive.boundaries(Z)
+    reached = {}
+    for min_batch in (0, hcc_batches.MIN_BATCH, 1e9):  # batches to the end, the default switch, heap loop only
         starts = hcc_batches.merge(Z, np.ones(len(Z)), np.arange(len(Z) - 1), min_batch=min_batch)
+        reached[min_batch] = len(starts)
         spans = hcc._one_at_a_time(Z, [1.0] * len(Z), starts)
-        np.testing.assert_array_equal([b for _, b in spans[:-1]], hcc_naive.boundaries(Z))
+        np.testing.assert_array_equal([b for _, b in spans[:-1]], want)
+    assert len(want) + 1 == reached[0] < reached[hcc_batches.MIN_BATCH] < reached[1e9] == len(Z) - 1

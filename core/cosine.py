@@ -17,12 +17,13 @@ def distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``1 - a.b / (|a||b|)`` row by row, in [0, 2]; exactly 1 where either norm is ~0."""
     a = np.atleast_2d(a)
     b = np.atleast_2d(b)
-    na = np.linalg.norm(a, axis=1)
-    nb = np.linalg.norm(b, axis=1)
-    ok = (na >= ZERO_NORM) & (nb >= ZERO_NORM)
-    dots = np.einsum("ij,ij->i", a, b)
-    d = np.ones(len(dots))
-    d[ok] = 1.0 - dots[ok] / (na[ok] * nb[ok])
+    return distance_with_norms(a, np.linalg.norm(a, axis=1), b, np.linalg.norm(b, axis=1))
+
+
+def distance_with_norms(a: np.ndarray, na: np.ndarray, b: np.ndarray, nb: np.ndarray) -> np.ndarray:
+    """:func:`distance` for rows whose norms ``na``, ``nb`` are already known."""
+    d = 1.0 - np.einsum("ij,ij->i", a, b) / np.maximum(na * nb, 1e-300)
+    d[np.minimum(na, nb) < ZERO_NORM] = 1.0
     return d
 
 

@@ -11,9 +11,9 @@ vector is the least-squares slope of those rows against the row index.
 Speed comes in two phases.  On takes of ``hcc_batches.MIN_ROWS`` rows or
 more, :mod:`.hcc_batches` first does the merges in exact vectorised batches
 (runs of merges that only use distances known when the run starts), while
-such runs are long.  A heap of adjacent-pair
-distances with lazy invalidation then finishes from the partition reached:
-O(n log n) merges.  Each cluster keeps two sums over the rows it *owns*
+such runs are long.  A heap of adjacent-pair distances with lazy
+invalidation then finishes from the partition reached: O(n log n) merges.
+Each cluster keeps two sums over the rows it *owns*
 (``s..e``; row ``e+1`` belongs to the next cluster): of ``z``, and of
 ``(t - s) z`` with time counted from the cluster's own first row, so a merge
 and a slope each cost O(k).  The local origin keeps those sums near the

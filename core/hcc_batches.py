@@ -31,14 +31,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from .cosine import ZERO_NORM, adjacent
+from .cosine import adjacent, distance_with_norms
 
 #: takes shorter than this go straight to the heap loop: their runs are too short to pay for batches
 MIN_ROWS = 2000
 #: stop batching once a moving average of committed merges per batch falls below this
 MIN_BATCH = 12
 _FIRST_WANT = 128  # candidates in the first batch
-_TINY = 1e-300
 _MAXF = float(np.finfo(np.float64).max)
 
 
@@ -55,13 +54,6 @@ def partition_sums(Z: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.nd
     scale = 12.0 / ((sizes + 1) * sizes * (sizes + 2))
     slopes = (moments + sizes[:, None] / 2.0 * (Z[stops] - sums)) * scale[:, None]
     return sums, moments, slopes
-
-
-def _distances(u: np.ndarray, nu: np.ndarray, v: np.ndarray, nv: np.ndarray) -> np.ndarray:
-    """Row-wise cosine distance from known norms; exactly 1 where either norm is ~0."""
-    d = 1.0 - np.einsum("ij,ij->i", u, v) / np.maximum(nu * nv, _TINY)
-    d[np.minimum(nu, nv) < ZERO_NORM] = 1.0
-    return d
 
 
 def _run_lengths(b: np.ndarray) -> np.ndarray:
@@ -203,7 +195,7 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
         if np.count_nonzero(earlier):
             other[earlier] = new.take(idx[earlier], axis=0)
         mine = np.concatenate([new, new])
-        d = _distances(other[:, :k], other[:, k], mine[:, :k], mine[:, k])
+        d = distance_with_norms(other[:, :k], other[:, k], mine[:, :k], mine[:, k])
         d[d > limit[np.concatenate([A, Rg])]] = inf  # may not merge (or no neighbour: limit -inf)
 
         # 4. a created distance is current from its merge until that neighbour merges

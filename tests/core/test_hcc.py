@@ -90,6 +90,14 @@ def test_long_trajectories_stay_exact() -> None:
     np.testing.assert_array_equal(hcc.boundaries(Z), hcc_naive.boundaries(Z))
 
 
+def limits_and_starts(seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """Per-row thresholds (walls, HCC+'s turn limit, the paper's, free merges) and a coarser start partition."""
+    rng = np.random.default_rng(seed)
+    limit = rng.choice([-1.0, 0.3, 1.0, 2.0], size=n, p=[0.1, 0.2, 0.6, 0.1])
+    start = np.unique(np.r_[0, rng.integers(0, n - 1, size=max(1, n // 7))])
+    return limit, start
+
+
 @settings(max_examples=150, deadline=None)
 @given(
     seed=st.integers(0, 2**32 - 1),
@@ -100,10 +108,8 @@ def test_long_trajectories_stay_exact() -> None:
 def test_per_row_thresholds_and_start_partitions_equal_the_oracle(seed: int, n: int, k: int, kind: str) -> None:
     """HCC+ drives the same clustering with a threshold per row and coarser starting clusters."""
     Z = trajectory(seed, n, k, kind)
-    rng = np.random.default_rng(seed)
-    limit = rng.choice([-1.0, 0.3, 1.0, 2.0], size=n, p=[0.1, 0.2, 0.6, 0.1])
+    limit, start = limits_and_starts(seed, n)
     np.testing.assert_array_equal(hcc.boundaries(Z, limit), hcc_naive.boundaries(Z, limit))
-    start = np.unique(np.r_[0, rng.integers(0, n - 1, size=max(1, n // 7))])
     np.testing.assert_array_equal(hcc.boundaries(Z, limit, start), hcc_naive.boundaries(Z, limit, start))
     # starting from HCC's own final clusters changes nothing
     spans = hcc.clusters(Z)
@@ -120,8 +126,7 @@ def test_thresholds_are_checked() -> None:
 
 def batches_alone(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None) -> np.ndarray:
     """Boundaries from the vectorised phase run to the end, without the heap loop finishing it."""
-    limit = np.broadcast_to(np.asarray(threshold, dtype=np.float64), (len(Z),))
-    starts = np.arange(len(Z) - 1) if start is None else np.unique(start)
+    limit, starts = hcc._limits(threshold, len(Z)), hcc._start_partition(Z, start)
     return hcc_batches.merge(Z, limit, starts, min_batch=0)[1:]
 
 
@@ -134,10 +139,8 @@ def batches_alone(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.
 )
 def test_batched_merges_alone_equal_the_oracle(seed: int, n: int, k: int, kind: str) -> None:
     Z = trajectory(seed, n, k, kind)
-    rng = np.random.default_rng(seed)
     np.testing.assert_array_equal(batches_alone(Z), hcc_naive.boundaries(Z))
-    limit = rng.choice([-1.0, 0.3, 1.0, 2.0], size=n, p=[0.1, 0.2, 0.6, 0.1])
-    start = np.unique(np.r_[0, rng.integers(0, n - 1, size=max(1, n // 7))])
+    limit, start = limits_and_starts(seed, n)
     np.testing.assert_array_equal(batches_alone(Z, limit, start), hcc_naive.boundaries(Z, limit, start))
 
 

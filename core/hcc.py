@@ -31,7 +31,7 @@ import operator
 
 import numpy as np
 
-from . import hcc_batches
+from . import hcc_batches, hcc_walls
 from .checks import as_trajectory
 from .cosine import ZERO_NORM, adjacent
 
@@ -69,13 +69,43 @@ def clusters(
     Z = as_trajectory(Z, name="Z")
     limit = _limits(threshold, len(Z))
     starts = _start_partition(Z, start)
-    if len(Z) >= hcc_batches.MIN_ROWS:
-        starts = hcc_batches.merge(Z, limit, starts)
-    return _one_at_a_time(Z, limit.tolist(), starts)
+    if len(Z) < hcc_batches.MIN_ROWS:
+        return _one_at_a_time(Z, limit.tolist(), starts)
+    return _walled(Z, limit, starts)
 
 
-def _one_at_a_time(Z: np.ndarray, limit: list[float], starts: np.ndarray) -> list[tuple[int, int]]:
-    """HCC's heap loop from the partition ``starts`` to the end."""
+def _walled(
+    Z: np.ndarray,
+    limit: np.ndarray,
+    starts: np.ndarray,
+    min_batch: float = hcc_batches.MIN_BATCH,
+    min_part: float = hcc_walls.MIN_PART,
+) -> list[tuple[int, int]]:
+    """Both phases with merging forbidden at tentative walls, which are checked afterwards.
+
+    A failed check runs the take again without the walls that failed, and a
+    second failure without any (:mod:`.hcc_walls`).
+    """
+    walls = hcc_walls.tentative(Z, limit, starts, min_part)
+    for attempt in range(3):
+        run = limit.copy()
+        run[walls] = -np.inf
+        watch = hcc_walls.Watch(len(Z) - 1, starts, walls) if walls.size else None
+        reached = hcc_batches.merge(Z, run, starts, min_batch, watch)
+        spans = _one_at_a_time(Z, run.tolist(), reached, watch)
+        if watch is None:
+            break
+        failed = watch.failed(Z, limit)
+        if not failed.size:
+            break
+        walls = np.setdiff1d(walls, failed) if attempt == 0 else walls[:0]
+    return spans
+
+
+def _one_at_a_time(
+    Z: np.ndarray, limit: list[float], starts: np.ndarray, watch: hcc_walls.Watch | None = None
+) -> list[tuple[int, int]]:
+    """HCC's heap loop from the partition ``starts`` to the end, telling ``watch`` of clusters at its walls."""
     m = len(Z) - 1  # number of velocities
     # a merged slope reads the row just past the merged cluster: always a start, or the last row
     rows: list[list[float] | None] = [None] * (m + 1)
@@ -105,6 +135,7 @@ def _one_at_a_time(Z: np.ndarray, limit: list[float], starts: np.ndarray) -> lis
     heap = [(d, a) for a, stop, d in zip(starts.tolist(), stops.tolist(), gaps) if d <= limit[stop]]
     heapq.heapify(heap)
     pop, push = heapq.heappop, heapq.heappush
+    watched = watch.at.tolist() if watch is not None else None
     while heap:
         d, a = pop(heap)
         if right[a] != d:
@@ -126,6 +157,11 @@ def _one_at_a_time(Z: np.ndarray, limit: list[float], starts: np.ndarray) -> lis
         ns = hypot(*s)
         total[a], moment[a], end[a], slope[a], norm[a] = su, mo, e, s, ns
         right[b] = total[b] = moment[b] = slope[b] = None  # retire the absorbed cluster
+        if watched is not None:
+            if watched[e + 1]:
+                watch.left.append((e + 1, a))
+            if watched[a]:
+                watch.right.append((a, e))
         after = nxt[b]
         nxt[a] = after
         if after < m:

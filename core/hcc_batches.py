@@ -29,6 +29,8 @@ every key below ``tau``, refilled from the whole array when it runs low.
 
 from __future__ import annotations
 
+from typing import Protocol
+
 import numpy as np
 
 from .cosine import adjacent, distance_with_norms
@@ -39,6 +41,15 @@ MIN_ROWS = 2000
 MIN_BATCH = 12
 _FIRST_WANT = 128  # candidates in the first batch
 _MAXF = float(np.finfo(np.float64).max)
+_UNCUT = np.iinfo(np.int64).max
+#: a limit below this is never met (a cosine distance is at least 0, up to rounding): a wall
+NEVER = -1e-6
+
+
+class Watcher(Protocol):
+    """Told of merges as they are committed: the first and last velocity of each new cluster."""
+
+    def merged(self, firsts: np.ndarray, lasts: np.ndarray) -> None: ...
 
 
 def partition_sums(Z: np.ndarray, starts: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -85,12 +96,52 @@ def _first_come(cand: np.ndarray, nxt: np.ndarray) -> np.ndarray:
     return taken
 
 
-def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float = MIN_BATCH) -> np.ndarray:
+def _committed_by_part(
+    part: np.ndarray, reach: np.ndarray, until: np.ndarray, rk: np.ndarray, cut: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
+    """Ranks of the merges to commit when each part stops at its own first undercut.
+
+    ``part[i]`` is merge i's part; ``reach`` and ``until`` (left sides, then
+    right sides) say from which merge on a created distance would undercut
+    and until which merge it is current, counted over all parts.  ``cut`` is
+    scratch, one entry per part.  Returns the committed ranks and a mask over
+    ranks ``0..K`` (entry ``K`` spare).
+    """
+    K = part.size
+    # merges by (part, rank) as one integer, so "the first merge of part g at
+    # or after rank r" is one searchsorted
+    keyed = np.empty(K + 1, np.int64)
+    keyed[:K] = np.sort(part * (K + 1) + rk)
+    keyed[K] = _UNCUT
+    both = np.concatenate([part, part])
+    base = both * (K + 1)
+    first = np.minimum(keyed[np.searchsorted(keyed, base + reach)] - base, K)
+    bad = np.flatnonzero(first <= until)
+    done = np.ones(K + 1, bool)
+    if bad.size:  # a handful per batch
+        cuts: dict[int, int] = {}
+        for g, j in zip(both[bad].tolist(), first[bad].tolist()):
+            if j < cuts.get(g, K):
+                cuts[g] = j
+        parts = list(cuts)
+        cut[parts] = list(cuts.values())
+        done[:K] = rk < cut[part]
+        cut[parts] = _UNCUT
+    return np.flatnonzero(done[:K]), done
+
+
+def merge(
+    Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float = MIN_BATCH, watch: Watcher | None = None
+) -> np.ndarray:
     """Run HCC's merges in batches from the partition ``starts``; return the partition reached.
 
     ``limit[row]`` is the largest distance at which two clusters meeting at
-    ``row`` may merge.  The result is a partition HCC itself passes through,
-    so continuing from it one merge at a time gives HCC's clusters.
+    ``row`` may merge.  A limit below ``NEVER`` at a cluster boundary is a
+    wall: nothing merges across it, so the parts between walls are
+    independent and each commits up to its own first undercut.  The result
+    is, within every part, a partition HCC passes through, so continuing from
+    it one merge at a time gives HCC's clusters.  ``watch`` is told of every
+    committed merge.
     """
     Z = np.ascontiguousarray(Z)  # row gathers (take) would copy a strided Z every batch
     n, k = Z.shape
@@ -122,6 +173,12 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
     with np.errstate(divide="ignore"):
         factor = 12.0 / ((count + 1) * count * (count + 2))  # slope over n rows: 12 / ((n+1) n (n+2))
     half = count / 2.0
+    # parts between walls: part[a] numbers the part a cluster starting at a lies in
+    walled = np.zeros(m + 1, bool)
+    walled[starts[1:]] = limit[starts[1:]] < NEVER
+    part = np.cumsum(walled) if np.count_nonzero(walled) else None
+    if part is not None:
+        cut = np.full(int(part[-1]) + 1, _UNCUT)  # per part: its first undercut merge in this batch (scratch)
 
     none = m + 2  # "not in this batch" in the rank scratch arrays
     rank_a, rank_b = np.full(m + 1, none, np.int64), np.full(m + 1, none, np.int64)
@@ -199,31 +256,40 @@ def merge(Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, min_batch: float
         d[d > limit[np.concatenate([A, Rg])]] = inf  # may not merge (or no neighbour: limit -inf)
 
         # 4. a created distance is current from its merge until that neighbour merges
-        first = np.maximum(np.searchsorted(D, d), rk2 + 1)  # first later merge it would undercut
-        bad = first <= np.where(idx > rk2, np.minimum(idx, K - 1), K - 1)
-        Lc = int(first[bad].min()) if np.count_nonzero(bad) else K
+        reach = np.maximum(np.searchsorted(D, d), rk2 + 1)  # first later merge it would undercut
+        until = np.where(idx > rk2, np.minimum(idx, K - 1), K - 1)
+        if part is None:
+            bad = reach <= until
+            Lc = int(reach[bad].min()) if np.count_nonzero(bad) else K
+            c = slice(0, Lc)
+            done = ar[: K + 1] < Lc
+        else:  # the same in every part, with that part's merges only
+            c, done = _committed_by_part(part[A], reach, until, rk, cut)
+            Lc = c.size
+        done[K] = False  # rank K: "no merge in this batch"
 
-        a_c, b_c = A[:Lc], B[:Lc]
-        sums[a_c] = Sn[:Lc]
-        vecs[a_c] = new[:Lc]
-        end[a_c] = E[:Lc]
-        after = Rg[:Lc]
+        a_c, b_c, E_c, after = A[c], B[c], E[c], Rg[c]
+        sums[a_c] = Sn[c]
+        vecs[a_c] = new[c]
+        end[a_c] = E_c
         nxt[a_c] = after
         prv[after] = a_c
         key[b_c] = inf
         # each side's final distance is the last one created there by a committed merge
-        il, ir, rc = idx[:Lc], idx[K : K + Lc], rk[:Lc]
+        il, ir, rc = idx[:K][c], idx[K:][c], rk[c]
         dl, dr = d[:K], d[K:]
-        key[a_c] = np.where((ir > rc) & (ir < Lc), dl[np.minimum(ir, K - 1)], dr[:Lc])
+        key[a_c] = np.where((ir > rc) & done[np.minimum(ir, K)], dl[np.minimum(ir, K - 1)], dr[c])
         before = prv[a_c]
-        key[before] = np.where((il > rc) & (il < Lc), dr[np.minimum(il, K - 1)], dl[:Lc])
+        key[before] = np.where((il > rc) & done[np.minimum(il, K)], dr[np.minimum(il, K - 1)], dl[c])
         key[m] = inf  # `before` is -1 for the first cluster
+        if watch is not None:
+            watch.merged(a_c, E_c)
         touched = np.concatenate([a_c, before])
         fresh = touched[(key[touched] < tau) & ~inpool[touched]]
         if fresh.size:
             inpool[fresh] = True
             pool = np.concatenate([pool, fresh])
-        want = min(max(32, 2 * Lc), 1 << 15)
+        want = min(max(256, 2 * Lc), 1 << 15)
         rate = 0.75 * rate + 0.25 * Lc
     # a live cluster is its left neighbour's next (retired ones keep stale links)
     later = np.arange(1, m)

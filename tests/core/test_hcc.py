@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import core
-from core import bvh, features, hcc, hcc_batches, hcc_naive
+from core import bvh, features, hcc, hcc_batches, hcc_naive, hcc_walls
 from testdata import BVH_FILES
 
 
@@ -162,3 +162,46 @@ def test_the_heap_loop_takes_over_from_a_partial_batched_run() -> None:
         spans = hcc._one_at_a_time(Z, [1.0] * len(Z), starts)
         np.testing.assert_array_equal([b for _, b in spans[:-1]], want)
     assert len(want) + 1 == reached[0] < reached[hcc_batches.MIN_BATCH] < reached[1e9] == len(Z) - 1
+
+
+@settings(max_examples=150, deadline=None)
+@given(
+    seed=st.integers(0, 2**32 - 1),
+    n=st.integers(3, 300),
+    k=st.integers(1, 4),
+    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
+    min_batch=st.sampled_from([0, hcc_batches.MIN_BATCH]),
+)
+def test_tentative_walls_equal_the_oracle(seed: int, n: int, k: int, kind: str, min_batch: float) -> None:
+    """Every cusp a wall (however short the parts), failed walls dropped: still HCC's clusters."""
+    Z = trajectory(seed, n, k, kind)
+    limit, start = limits_and_starts(seed, n)
+    for threshold, starts in ((np.ones(n), np.arange(n - 1)), (limit, start)):
+        spans = hcc._walled(Z, threshold, starts, min_batch=min_batch, min_part=0)
+        np.testing.assert_array_equal([b for _, b in spans[:-1]], hcc_naive.boundaries(Z, threshold, starts))
+
+
+def test_a_wall_hcc_crosses_fails_its_check() -> None:
+    """A turn of more than 90 degrees between two frames that HCC later merges across once the sides have grown."""
+    up, right, back = [0.0, 1.0], [1.0, 0.0], [-0.5, 1.0]
+    Z = np.cumsum([[0.0, 0.0], *[up] * 6, right, back, *[up] * 6], axis=0)
+    f = 7  # where the step right (velocity 6) meets the step back (velocity 7): 117 degrees apart
+    limit, starts = np.ones(len(Z)), np.arange(len(Z) - 1)
+    assert f in hcc_walls.tentative(Z, limit, starts, min_part=0)
+    assert f not in hcc_naive.boundaries(Z)
+    run = limit.copy()
+    run[f] = -np.inf
+    watch = hcc_walls.Watch(len(Z) - 1, starts, np.array([f]))
+    hcc._one_at_a_time(Z, run.tolist(), hcc_batches.merge(Z, run, starts, watch=watch), watch)
+    assert watch.failed(Z, limit).tolist() == [f]
+    spans = hcc._walled(Z, limit, starts, min_part=0)
+    np.testing.assert_array_equal([b for _, b in spans[:-1]], hcc_naive.boundaries(Z))
+
+
+def test_euler_cusps_become_walls_that_hold_on_a_real_take() -> None:
+    take = bvh.read(BVH_FILES[0])
+    Z = core.segment(features.stack(take.bones(), "euler"), take.fps).trajectory
+    assert len(Z) >= hcc_batches.MIN_ROWS
+    walls = hcc_walls.tentative(Z, np.ones(len(Z)), np.arange(len(Z) - 1))
+    assert walls.size > 0
+    assert set(walls.tolist()) <= set(hcc_naive.boundaries(Z).tolist())

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from scipy import signal
 from scipy.spatial.transform import Rotation
 
 import core
@@ -103,6 +104,16 @@ def test_filter_removes_high_frequencies_and_keeps_low() -> None:
 @pytest.mark.parametrize("frames", [3, 4, 10, 33])
 def test_short_sequences_are_filtered(frames: int) -> None:
     assert lowpass.lowpass(np.random.default_rng(0).normal(size=(frames, 2)), 60.0).shape == (frames, 2)
+
+
+@pytest.mark.parametrize(("frames", "dims", "order"), [(3, 2, 5), (10, 1, 5), (19, 3, 5), (500, 4, 2), (6000, 40, 5)])
+def test_filter_is_scipys_sosfiltfilt_bit_for_bit(frames: int, dims: int, order: int) -> None:
+    """Short takes padded as far as they allow, and a take long enough to be filtered on threads."""
+    X = np.cumsum(np.random.default_rng(frames).normal(size=(frames, dims)), axis=0)
+    sos = lowpass.design(120.0, 3.0, order)
+    pad = min(3 * (2 * len(sos) + 1 - min((sos[:, 2] == 0).sum(), (sos[:, 5] == 0).sum())), frames - 1)
+    assert (frames * dims >= lowpass.THREADED_SAMPLES) == (frames == 6000)
+    np.testing.assert_array_equal(lowpass.lowpass(X, 120.0, 3.0, order), signal.sosfiltfilt(sos, X, axis=0, padlen=pad))
 
 
 @pytest.mark.parametrize("cutoff", [30.0, 45.0, 0.0, -1.0])

@@ -8,7 +8,8 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.lowpass`   zero-phase Butterworth low-pass
 - :mod:`.pca`       principal components up to a variance share
 - :mod:`.cosine`    velocities and cosine distance
-- :mod:`.hcc`       hierarchical cosine clustering (the method); :mod:`.hcc_batches` its vectorised first phase
+- :mod:`.hcc`       hierarchical cosine clustering (the method); :mod:`.hcc_batches` its vectorised first
+                    phase, :mod:`.hcc_walls` the rows that split a take into independent parts
 - :mod:`.hccplus`   HCC told where the trajectory bends and rests (beyond the paper)
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.evaluate`  precision / recall / F1 against reference boundaries

@@ -11,8 +11,10 @@ vector is the least-squares slope of those rows against the row index.
 Speed comes in two phases.  On takes of ``hcc_batches.MIN_ROWS`` rows or
 more, :mod:`.hcc_batches` first does the merges in exact vectorised batches
 (runs of merges that only use distances known when the run starts), while
-such runs are long.  A heap of adjacent-pair distances with lazy
-invalidation then finishes from the partition reached: O(n log n) merges.
+such runs are long, with the take split at walls (:mod:`.hcc_walls`: rows
+HCC never merges across, checked after the run) so that each part runs on
+its own.  A heap of adjacent-pair distances with lazy invalidation then
+finishes from the partition reached: O(n log n) merges.
 Each cluster keeps two sums over the rows it *owns*
 (``s..e``; row ``e+1`` belongs to the next cluster): of ``z``, and of
 ``(t - s) z`` with time counted from the cluster's own first row, so a merge
@@ -83,23 +85,63 @@ def _walled(
 ) -> list[tuple[int, int]]:
     """Both phases with merging forbidden at tentative walls, which are checked afterwards.
 
-    A failed check runs the take again without the walls that failed, and a
-    second failure without any (:mod:`.hcc_walls`).
+    Where a wall fails its check, the stretch between the nearest walls that
+    held is run again on its own and those walls are checked again; should
+    one of them fail too, the whole take is run without walls (:mod:`.hcc_walls`).
     """
     walls = hcc_walls.tentative(Z, limit, starts, min_part)
-    for attempt in range(3):
-        run = limit.copy()
-        run[walls] = -np.inf
-        watch = hcc_walls.Watch(len(Z) - 1, starts, walls) if walls.size else None
-        reached = hcc_batches.merge(Z, run, starts, min_batch, watch)
-        spans = _one_at_a_time(Z, run.tolist(), reached, watch)
-        if watch is None:
-            break
-        failed = watch.failed(Z, limit)
-        if not failed.size:
-            break
-        walls = np.setdiff1d(walls, failed) if attempt == 0 else walls[:0]
-    return spans
+    spans, left, right = _run(Z, limit, starts, walls, min_batch)
+    bad = hcc_walls.failed(Z, limit, walls, left, right) if walls.size else walls
+    if not bad.size:
+        return spans
+    m = len(Z) - 1
+    edges = np.r_[0, np.setdiff1d(walls, bad), m]
+    redo = np.unique(np.searchsorted(edges, bad) - 1)  # stretches edges[r]..edges[r + 1] holding a failed wall
+    kept = [(a, b) for a, b in spans if not any(edges[r] <= a and b <= edges[r + 1] for r in redo.tolist())]
+    recheck = []
+    for lo, hi in zip(edges[redo].tolist(), edges[redo + 1].tolist()):
+        again, inner_left, inner_right = _stretch(Z, limit, starts, lo, hi, min_batch)
+        kept += again
+        # the side of each bounding wall that was run again is known only from this run
+        left = np.concatenate([left[:, left[0] != hi], inner_left], axis=1)
+        right = np.concatenate([right[:, right[0] != lo], inner_right], axis=1)
+        recheck += [w for w in (lo, hi) if 0 < w < m]
+    if hcc_walls.failed(Z, limit, np.unique(recheck), left, right).size:
+        return _run(Z, limit, starts, walls[:0], min_batch)[0]
+    return sorted(kept)
+
+
+def _run(
+    Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, walls: np.ndarray, min_batch: float
+) -> tuple[list[tuple[int, int]], np.ndarray, np.ndarray]:
+    """HCC with merging forbidden at ``walls``: its clusters and the clusters recorded beside each wall."""
+    run = limit.copy()
+    run[walls] = -np.inf
+    watch = hcc_walls.Watch(len(Z) - 1, starts, walls) if walls.size else None
+    spans = _one_at_a_time(Z, run.tolist(), hcc_batches.merge(Z, run, starts, min_batch, watch), watch)
+    if watch is None:
+        return spans, np.empty((2, 0), np.int64), np.empty((2, 0), np.int64)
+    return spans, *watch.records()
+
+
+def _stretch(
+    Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, lo: int, hi: int, min_batch: float
+) -> tuple[list[tuple[int, int]], np.ndarray, np.ndarray]:
+    """HCC between the walls ``lo`` and ``hi`` alone: its clusters, and the clusters recorded inside each wall.
+
+    One velocity beyond each wall (when there is one) makes the wall an inner
+    row, so the run records the clusters that grow against it.
+    """
+    m = len(Z) - 1
+    a, b = lo - (lo > 0), hi + (hi < m)
+    walls = np.array([w - a for w in (lo, hi) if 0 < w < m], np.int64)
+    inside = starts[(starts >= lo) & (starts < hi)] - a
+    sub = np.unique(np.r_[0, inside, walls])  # the velocities beyond the walls stand alone
+    spans, left, right = _run(Z[a : b + 1], limit[a : b + 1], sub, walls, min_batch)
+    spans = [(s + a, e + a) for s, e in spans if lo <= s + a and e + a <= hi]
+    inner_left = left[:, left[0] == hi - a] + a
+    inner_right = right[:, right[0] == lo - a] + a
+    return spans, inner_left, inner_right
 
 
 def _one_at_a_time(

@@ -15,9 +15,11 @@ batch here
    while it is still current, undercuts (a tie counts as undercutting).
 
 Up to that prefix HCC's own order would make exactly these merges, so the
-clusters are identical.  Late in a take runs get short (the created distances
-keep undercutting), a batch then costs more than it saves, and :func:`merge`
-returns the partition it has reached for :mod:`.hcc`'s heap loop to finish.
+clusters are identical.  Where walls (rows nothing merges across) split the
+take, the parts are independent and each commits its own longest prefix.
+Late in a take runs get short (the created distances keep undercutting), a
+batch then costs more than it saves, and :func:`merge` returns the partition
+it has reached for :mod:`.hcc`'s heap loop to finish.
 
 State lives in arrays indexed by a cluster's first velocity ``a``: sums over
 the rows the cluster owns (``a..e``; row ``e + 1`` belongs to the next one) of
@@ -180,8 +182,8 @@ def merge(
     if part is not None:
         cut = np.full(int(part[-1]) + 1, _UNCUT)  # per part: its first undercut merge in this batch (scratch)
 
-    none = m + 2  # "not in this batch" in the rank scratch arrays
-    rank_a, rank_b = np.full(m + 1, none, np.int64), np.full(m + 1, none, np.int64)
+    none = m + 2  # "not in this batch" in the rank scratch array
+    rank = np.full(m + 1, none, np.int64)  # scratch: the batch rank of the merge each cluster takes part in
     ar = np.arange(m + 2)
     inpool = np.zeros(m + 1, bool)
     pool = np.empty(0, np.int64)
@@ -240,14 +242,17 @@ def merge(
         # the distances merge i creates: left neighbour (L, i) and right (i, R), each
         # against the neighbour's merged slope if that neighbour merged earlier in the batch
         rk = ar[:K]
-        rank_a[A] = rk
-        rank_b[B] = rk
+        # (a left neighbour can only be some merge's b, a right one only some merge's a:
+        # anything else would share a cluster with merge i)
+        rank[A] = rk
+        rank[B] = rk
         Lf, Rg = prv[A], nxt[B]
-        idx = np.concatenate([rank_b[Lf], rank_a[Rg]])  # the neighbour's own merge in this batch, if any
-        rank_a[A] = none
-        rank_b[B] = none
+        LR = np.concatenate([Lf, Rg])
+        idx = rank[LR]  # the neighbour's own merge in this batch, if any
+        rank[A] = none
+        rank[B] = none
         rk2 = np.concatenate([rk, rk])
-        other = vecs.take(np.concatenate([Lf, Rg]), axis=0)
+        other = vecs.take(LR, axis=0)
         earlier = idx < rk2
         if np.count_nonzero(earlier):
             other[earlier] = new.take(idx[earlier], axis=0)

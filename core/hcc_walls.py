@@ -13,7 +13,8 @@ Which rows qualify is known only at the end.  A run forbids merging at every
 row whose two first clusters are already apart (a tentative wall), records
 every cluster each side of such a row passes through, and checks afterwards
 that every pairing of them stayed apart, with a margin for rounding.  When one
-did not, :mod:`.hcc` runs the take again without the walls that failed.
+did not, :mod:`.hcc` runs the stretch between the neighbouring walls that held
+again, and checks those walls once more.
 """
 
 from __future__ import annotations
@@ -50,7 +51,7 @@ class Watch:
     Left of row ``f`` a cluster covers rows ``s..f``; it is recorded by ``s``.
     Right of it a cluster covers rows ``f..e+1``; it is recorded by ``e``, its
     last velocity.  The heap loop appends to :attr:`left` and :attr:`right`
-    directly; the batches call :meth:`merged`.
+    directly; the batches call :meth:`merged`.  :func:`failed` checks the records.
     """
 
     def __init__(self, m: int, starts: np.ndarray, rows: np.ndarray) -> None:
@@ -73,25 +74,34 @@ class Watch:
         if np.count_nonzero(grew):
             self._right.append(np.stack([firsts[grew], lasts[grew]]))
 
-    def failed(self, Z: np.ndarray, limit: np.ndarray) -> np.ndarray:
-        """Tentative walls where some recorded pair of clusters came within ``limit`` + :data:`MARGIN`."""
-        left = np.unique(np.concatenate([*self._left, np.array(self.left, np.int64).reshape(-1, 2).T], axis=1), axis=1)
-        right = np.unique(
-            np.concatenate([*self._right, np.array(self.right, np.int64).reshape(-1, 2).T], axis=1), axis=1
-        )
-        # rows s..f left of the wall f, rows f..e+1 right of it (both sorted by wall)
-        ls, ns = _slopes(Z, left[0], left[1], left[0])
-        rs, nr = _slopes(Z, right[0], right[0], right[1] + 1)
-        # every left cluster of a wall against every right one of the same wall
-        count = np.bincount(np.searchsorted(self.rows, right[0]), minlength=self.rows.size)
-        wall = np.searchsorted(self.rows, left[0])
-        first = np.cumsum(count) - count
-        i = np.repeat(np.arange(left.shape[1]), count[wall])
-        j = np.arange(i.size) - np.repeat(np.cumsum(count[wall]) - count[wall], count[wall]) + first[wall[i]]
-        cos = np.einsum("ij,ij->i", ls[i], rs[j]) / np.maximum(ns[i] * nr[j], 1e-300)
-        # near no direction the engine's distance may be exactly 1 or not: do not rely on it
-        close = (1.0 - cos <= limit[left[0, i]] + MARGIN) | (np.minimum(ns[i], nr[j]) < 2 * ZERO_NORM)
-        return np.unique(left[0, i[close]])
+    def records(self) -> tuple[np.ndarray, np.ndarray]:
+        """Every (row, first velocity) left of a wall and (row, last velocity) right of one, by row."""
+        left = np.concatenate([*self._left, np.array(self.left, np.int64).reshape(-1, 2).T], axis=1)
+        right = np.concatenate([*self._right, np.array(self.right, np.int64).reshape(-1, 2).T], axis=1)
+        return np.unique(left, axis=1), np.unique(right, axis=1)
+
+
+def failed(Z: np.ndarray, limit: np.ndarray, rows: np.ndarray, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    """The ``rows`` where some recorded pair of clusters came within ``limit`` + :data:`MARGIN`.
+
+    ``left`` and ``right`` hold records like :meth:`Watch.records`, in any
+    order; records at rows not in ``rows`` are ignored.
+    """
+    left = np.unique(left[:, np.isin(left[0], rows)], axis=1)  # sorted by row
+    right = np.unique(right[:, np.isin(right[0], rows)], axis=1)
+    # rows s..f left of the wall f, rows f..e+1 right of it (both sorted by wall)
+    ls, ns = _slopes(Z, left[0], left[1], left[0])
+    rs, nr = _slopes(Z, right[0], right[0], right[1] + 1)
+    # every left cluster of a wall against every right one of the same wall
+    count = np.bincount(np.searchsorted(rows, right[0]), minlength=rows.size)
+    wall = np.searchsorted(rows, left[0])
+    first = np.cumsum(count) - count
+    i = np.repeat(np.arange(left.shape[1]), count[wall])
+    j = np.arange(i.size) - np.repeat(np.cumsum(count[wall]) - count[wall], count[wall]) + first[wall[i]]
+    cos = np.einsum("ij,ij->i", ls[i], rs[j]) / np.maximum(ns[i] * nr[j], 1e-300)
+    # near no direction the engine's distance may be exactly 1 or not: do not rely on it
+    close = (1.0 - cos <= limit[left[0, i]] + MARGIN) | (np.minimum(ns[i], nr[j]) < 2 * ZERO_NORM)
+    return np.unique(left[0, i[close]])
 
 
 def _slopes(Z: np.ndarray, origin: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

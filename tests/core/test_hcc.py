@@ -189,12 +189,33 @@ def test_a_wall_hcc_crosses_fails_its_check() -> None:
     limit, starts = np.ones(len(Z)), np.arange(len(Z) - 1)
     assert f in hcc_walls.tentative(Z, limit, starts, min_part=0)
     assert f not in hcc_naive.boundaries(Z)
-    run = limit.copy()
-    run[f] = -np.inf
-    watch = hcc_walls.Watch(len(Z) - 1, starts, np.array([f]))
-    hcc._one_at_a_time(Z, run.tolist(), hcc_batches.merge(Z, run, starts, watch=watch), watch)
-    assert watch.failed(Z, limit).tolist() == [f]
+    _, left, right = hcc._run(Z, limit, starts, np.array([f]), hcc_batches.MIN_BATCH)
+    assert hcc_walls.failed(Z, limit, np.array([f]), left, right).tolist() == [f]
+    # the records may come in any order
+    shuffle = np.random.default_rng(0).permutation
+    assert hcc_walls.failed(Z, limit, np.array([f]), left[:, shuffle(left.shape[1])], right).tolist() == [f]
     spans = hcc._walled(Z, limit, starts, min_part=0)
+    np.testing.assert_array_equal([b for _, b in spans[:-1]], hcc_naive.boundaries(Z))
+
+
+def test_a_failed_wall_reruns_only_the_stretch_between_walls_that_held(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Three cusps; HCC crosses the middle one: the stretch between the outer two is run again on its own."""
+    up, right, back, down = [0.0, 1.0], [1.0, 0.0], [-0.5, 1.0], [0.0, -1.0]
+    steps = [*[up] * 6, *[down] * 6, *[up] * 6, right, back, *[up] * 6, *[down] * 6, *[up] * 6]
+    Z = np.cumsum([[0.0, 0.0], *steps], axis=0)
+    limit, starts = np.ones(len(Z)), np.arange(len(Z) - 1)
+    walls = hcc_walls.tentative(Z, limit, starts, min_part=0)
+    assert walls.tolist() == [6, 12, 19, 26, 32]
+    stretches = []
+    run_stretch = hcc._stretch
+
+    def spy(*args):
+        stretches.append(args[3:5])
+        return run_stretch(*args)
+
+    monkeypatch.setattr(hcc, "_stretch", spy)
+    spans = hcc._walled(Z, limit, starts, min_part=0)
+    assert stretches == [(12, 26)]
     np.testing.assert_array_equal([b for _, b in spans[:-1]], hcc_naive.boundaries(Z))
 
 

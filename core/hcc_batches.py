@@ -103,32 +103,24 @@ def _committed_by_part(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Ranks of the merges to commit when each part stops at its own first undercut.
 
-    ``part[i]`` is merge i's part; ``reach`` and ``until`` (left sides, then
-    right sides) say from which merge on a created distance would undercut
-    and until which merge it is current, counted over all parts.  ``cut`` is
-    scratch, one entry per part.  Returns the committed ranks and a mask over
-    ranks ``0..K`` (entry ``K`` spare).
+    ``part[i]`` is merge i's part; a created distance (left sides, then right
+    sides) would undercut from merge ``reach`` on and is current until merge
+    ``until``, both counted over all parts.  Its own part's first merge at or
+    after ``reach`` is where that part stops, and cutting the part at
+    ``reach`` itself commits the same merges: none of the part lies in
+    between, and when the part has no merge left it is cut nowhere either way.
+    (A neighbour's merge, which ends ``until``, is in the same part: across a
+    wall no distance is current.)  ``cut`` is scratch, one entry per part.
+    Returns the committed ranks and a mask over ranks ``0..K`` (entry ``K`` spare).
     """
     K = part.size
-    # merges by (part, rank) as one integer, so "the first merge of part g at
-    # or after rank r" is one searchsorted
-    keyed = np.empty(K + 1, np.int64)
-    keyed[:K] = np.sort(part * (K + 1) + rk)
-    keyed[K] = _UNCUT
-    both = np.concatenate([part, part])
-    base = both * (K + 1)
-    first = np.minimum(keyed[np.searchsorted(keyed, base + reach)] - base, K)
-    bad = np.flatnonzero(first <= until)
+    bad = np.flatnonzero(reach <= until)
     done = np.ones(K + 1, bool)
-    if bad.size:  # a handful per batch
-        cuts: dict[int, int] = {}
-        for g, j in zip(both[bad].tolist(), first[bad].tolist()):
-            if j < cuts.get(g, K):
-                cuts[g] = j
-        parts = list(cuts)
-        cut[parts] = list(cuts.values())
+    if bad.size:
+        where = part.take(bad % K)
+        np.minimum.at(cut, where, reach.take(bad))
         done[:K] = rk < cut[part]
-        cut[parts] = _UNCUT
+        cut[where] = _UNCUT
     return np.flatnonzero(done[:K]), done
 
 

@@ -48,8 +48,10 @@ def lowpass(X: np.ndarray, fps: float, cutoff_hz: float = 3.0, order: int = 5) -
     blocks = min(_workers(), channels.shape[0]) if channels.size >= THREADED_SAMPLES else 1
     if blocks == 1:
         return _filtfilt(sos, zi, pad, channels).T
-    parts = _pool().map(functools.partial(_filtfilt, sos, zi, pad), np.array_split(channels, blocks))
-    return np.concatenate(list(parts)).T
+    first, *rest = np.array_split(channels, blocks)
+    others = [_pool().submit(_filtfilt, sos, zi, pad, block) for block in rest]
+    here = _filtfilt(sos, zi, pad, first)  # this thread filters a block too instead of waiting
+    return np.concatenate([here, *(f.result() for f in others)]).T
 
 
 def _filtfilt(sos: np.ndarray, zi: np.ndarray, pad: int, x: np.ndarray) -> np.ndarray:
@@ -81,4 +83,4 @@ def _workers() -> int:
 
 @functools.lru_cache(maxsize=1)
 def _pool() -> ThreadPoolExecutor:
-    return ThreadPoolExecutor(max_workers=_workers(), thread_name_prefix="mocapseg-lowpass")
+    return ThreadPoolExecutor(max_workers=max(1, _workers() - 1), thread_name_prefix="mocapseg-lowpass")

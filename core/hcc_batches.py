@@ -75,26 +75,26 @@ def _run_lengths(b: np.ndarray) -> np.ndarray:
     return c - np.maximum.accumulate(np.where(b, 0, c))
 
 
-def _first_come(cand: np.ndarray, nxt: np.ndarray) -> np.ndarray:
-    """Which pairs ``(a, nxt[a])``, taken in the order of ``cand``, share no cluster with an earlier taken one.
+def _first_come(by_pos: np.ndarray, rank: np.ndarray, nxt: np.ndarray) -> np.ndarray:
+    """Which pairs ``(a, nxt[a])``, taken in HCC's order, share no cluster with an earlier taken one.
 
+    ``by_pos`` holds the candidate pairs by position and ``rank[j]`` is the
+    place of ``by_pos[j]`` in HCC's order; the answer is a mask in that order.
     Conflicts only join neighbouring pairs, so the candidates form paths, and
     on a path the greedy choice has a closed form: a pair is taken iff the
     chains of ever-earlier pairs leading away from it on each side both have
     even length (the far end of a chain is taken, the next one not, ...).
     """
-    L = cand.size
-    pos = np.argsort(cand)  # position order; pos[j] is the rank of the j-th candidate by position
-    by_pos = cand[pos]
+    L = by_pos.size
     adj = nxt[by_pos[:-1]] == by_pos[1:]
-    earlier = pos[:-1] < pos[1:]
+    earlier = rank[:-1] < rank[1:]
     # one pass for both sides: chains leading left in b[:L], chains leading right reversed in b[L:]
     b = np.zeros(2 * L, bool)
     b[1:L] = adj & earlier
     b[2 * L - 1 : L : -1] = adj & ~earlier
     chains = _run_lengths(b)
     taken = np.empty(L, bool)
-    taken[pos] = ((chains[:L] | chains[2 * L - 1 : L - 1 : -1]) & 1) == 0
+    taken[rank] = ((chains[:L] | chains[2 * L - 1 : L - 1 : -1]) & 1) == 0
     return taken
 
 
@@ -166,7 +166,7 @@ def merge(
     count = np.arange(m + 3, dtype=np.float64)
     with np.errstate(divide="ignore"):
         factor = 12.0 / ((count + 1) * count * (count + 2))  # slope over n rows: 12 / ((n+1) n (n+2))
-    half = count / 2.0
+    half_factor = np.stack([count / 2.0, factor], axis=1)
     # parts between walls: part[a] numbers the part a cluster starting at a lies in
     walled = np.zeros(m + 1, bool)
     walled[starts[1:]] = limit[starts[1:]] < NEVER
@@ -210,12 +210,15 @@ def merge(
         sel = kp <= cval
         if not np.count_nonzero(sel):
             break
-        cand, ck = pool[sel], kp[sel]
-        order = np.lexsort((cand, ck))  # HCC's order: distance, then position
-        cand, ck = cand[order], ck[order]
+        by_pos = np.sort(pool[sel])
+        kb = key[by_pos]
+        order = np.argsort(kb, kind="stable")  # HCC's order: distance, then position
+        cand, ck = by_pos[order], kb[order]
 
         # 2. in that order a pair is stale once a pair sharing one of its clusters has merged
-        acc = _first_come(cand, nxt)
+        rank[by_pos[order]] = ar[: order.size]  # (the rank scratch, reset below)
+        acc = _first_come(by_pos, rank[by_pos], nxt)
+        rank[by_pos] = none
         A, D = cand[acc], ck[acc]
         K = A.size
 
@@ -229,7 +232,8 @@ def merge(
         new = np.empty((K, k + 1))
         sl = new[:, :k]
         past = Z.take(E + 1, axis=0)  # the row just past the merged cluster
-        np.multiply(Sn[:, k:] + half[rows][:, None] * (past - Sn[:, :k]), factor[rows][:, None], out=sl)
+        hf = half_factor.take(rows, axis=0)
+        np.multiply(Sn[:, k:] + hf[:, :1] * (past - Sn[:, :k]), hf[:, 1:], out=sl)
         new[:, k] = np.sqrt(np.einsum("ij,ij->i", sl, sl))
         # the distances merge i creates: left neighbour (L, i) and right (i, R), each
         # against the neighbour's merged slope if that neighbour merged earlier in the batch

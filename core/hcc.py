@@ -149,17 +149,20 @@ def _one_at_a_time(
 ) -> list[tuple[int, int]]:
     """HCC's heap loop from the partition ``starts`` to the end, telling ``watch`` of clusters at its walls."""
     m = len(Z) - 1  # number of velocities
-    # a merged slope reads the row just past the merged cluster: always a start, or the last row
-    rows: list[list[float] | None] = [None] * (m + 1)
-    for i, row in zip(starts.tolist(), Z[starts].tolist()):
-        rows[i] = row
-    rows[m] = Z[m].tolist()
     stops = np.append(starts[1:], m)  # where each cluster meets the next: one past its owned rows
     sums, moments, slopes = hcc_batches.partition_sums(Z, starts)
     # right[a]: distance from the cluster starting at a to the next one; the
     # heap holds (distance, a) for pairs that may merge, and an entry is
     # current iff it equals right[a] (None once a has been absorbed)
     gaps = [*adjacent(slopes).tolist(), math.inf]
+    heap = [(d, a) for a, stop, d in zip(starts.tolist(), stops.tolist(), gaps) if d <= limit[stop]]
+    if not heap:  # nothing may merge (the batches got to the end): these are the clusters
+        return list(zip(starts.tolist(), stops.tolist()))
+    # a merged slope reads the row just past the merged cluster: always a start, or the last row
+    rows: list[list[float] | None] = [None] * (m + 1)
+    for i, row in zip(starts.tolist(), Z[starts].tolist()):
+        rows[i] = row
+    rows[m] = Z[m].tolist()
     norms = np.linalg.norm(slopes, axis=1).tolist()
     # Per cluster, over its owned rows s..e: the sum of z (total), and the sum
     # of (t - s) z with t counted from the cluster's own start s (moment).
@@ -174,7 +177,6 @@ def _one_at_a_time(
         previous = a
     zero, mul, hypot = ZERO_NORM, operator.mul, math.hypot
 
-    heap = [(d, a) for a, stop, d in zip(starts.tolist(), stops.tolist(), gaps) if d <= limit[stop]]
     heapq.heapify(heap)
     pop, push = heapq.heappop, heapq.heappush
     watched = watch.at.tolist() if watch is not None else None

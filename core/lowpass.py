@@ -9,6 +9,7 @@ shift, so boundaries are not delayed.
 from __future__ import annotations
 
 import functools
+import itertools
 import os
 from concurrent.futures import ThreadPoolExecutor
 
@@ -45,17 +46,20 @@ def lowpass(X: np.ndarray, fps: float, cutoff_hz: float = 3.0, order: int = 5) -
     pad = min(default_pad, X.shape[0] - 1)
     channels = np.ascontiguousarray(np.asarray(X, dtype=np.float64).T)
     zi = _start_state(sos.tobytes(), sos.shape)
+    out = np.empty_like(channels)
     blocks = min(_workers(), channels.shape[0]) if channels.size >= THREADED_SAMPLES else 1
-    if blocks == 1:
-        return _filtfilt(sos, zi, pad, channels).T
-    first, *rest = np.array_split(channels, blocks)
-    others = [_pool().submit(_filtfilt, sos, zi, pad, block) for block in rest]
-    here = _filtfilt(sos, zi, pad, first)  # this thread filters a block too instead of waiting
-    return np.concatenate([here, *(f.result() for f in others)]).T
+    edges = [round(i * channels.shape[0] / blocks) for i in range(blocks + 1)]
+    first, *rest = (slice(a, b) for a, b in itertools.pairwise(edges))
+    others = [_pool().submit(_filtfilt, sos, zi, pad, channels, out, rows) for rows in rest]
+    _filtfilt(sos, zi, pad, channels, out, first)  # this thread filters a block too instead of waiting
+    for f in others:
+        f.result()
+    return out.T
 
 
-def _filtfilt(sos: np.ndarray, zi: np.ndarray, pad: int, x: np.ndarray) -> np.ndarray:
-    """``sosfiltfilt`` along the last axis of ``x`` (channels x frames), step for step."""
+def _filtfilt(sos: np.ndarray, zi: np.ndarray, pad: int, channels: np.ndarray, out: np.ndarray, rows: slice) -> None:
+    """``sosfiltfilt`` along time of ``channels[rows]`` (channels x frames) into ``out[rows]``, step for step."""
+    x = channels[rows]
     n = x.shape[1]
     ext = np.empty((x.shape[0], n + 2 * pad))
     ext[:, pad : pad + n] = x
@@ -64,7 +68,7 @@ def _filtfilt(sos: np.ndarray, zi: np.ndarray, pad: int, x: np.ndarray) -> np.nd
     y, _ = signal.sosfilt(sos, ext, axis=-1, zi=zi[:, None, :] * ext[None, :, :1])
     y = y[:, ::-1]
     y, _ = signal.sosfilt(sos, y, axis=-1, zi=zi[:, None, :] * y[None, :, :1])
-    return y[:, ::-1][:, pad : pad + n]
+    out[rows] = y[:, ::-1][:, pad : pad + n]
 
 
 @functools.lru_cache(maxsize=16)

@@ -17,7 +17,11 @@ def distance(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """``1 - a.b / (|a||b|)`` row by row, in [0, 2]; exactly 1 where either norm is ~0."""
     a = np.atleast_2d(a)
     b = np.atleast_2d(b)
-    return distance_with_norms(a, np.linalg.norm(a, axis=1), b, np.linalg.norm(b, axis=1))
+    return distance_with_norms(a, _norms(a), b, _norms(b))
+
+
+def _norms(V: np.ndarray) -> np.ndarray:
+    return np.sqrt(np.einsum("ij,ij->i", V, V))
 
 
 def distance_with_norms(a: np.ndarray, na: np.ndarray, b: np.ndarray, nb: np.ndarray) -> np.ndarray:

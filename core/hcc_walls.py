@@ -67,18 +67,18 @@ class Watch:
 
     def merged(self, firsts: np.ndarray, lasts: np.ndarray) -> None:
         """New clusters ``firsts[i]..lasts[i]``: note those that border a tentative wall."""
-        grew = self.at[lasts + 1]
-        if np.count_nonzero(grew):
-            self._left.append(np.stack([lasts[grew] + 1, firsts[grew]]))
-        grew = self.at[firsts]
-        if np.count_nonzero(grew):
-            self._right.append(np.stack([firsts[grew], lasts[grew]]))
+        grew = self.at[np.concatenate([lasts + 1, firsts])]
+        if not np.count_nonzero(grew):  # the common case: neither side of any wall grew
+            return
+        left, right = grew[: firsts.size], grew[firsts.size :]
+        self._left.append(np.stack([lasts[left] + 1, firsts[left]]))
+        self._right.append(np.stack([firsts[right], lasts[right]]))
 
     def records(self) -> tuple[np.ndarray, np.ndarray]:
-        """Every (row, first velocity) left of a wall and (row, last velocity) right of one, by row."""
+        """Every (row, first velocity) left of a wall and (row, last velocity) right of one (2 x n each)."""
         left = np.concatenate([*self._left, np.array(self.left, np.int64).reshape(-1, 2).T], axis=1)
         right = np.concatenate([*self._right, np.array(self.right, np.int64).reshape(-1, 2).T], axis=1)
-        return np.unique(left, axis=1), np.unique(right, axis=1)
+        return left, right
 
 
 def failed(Z: np.ndarray, limit: np.ndarray, rows: np.ndarray, left: np.ndarray, right: np.ndarray) -> np.ndarray:
@@ -87,8 +87,9 @@ def failed(Z: np.ndarray, limit: np.ndarray, rows: np.ndarray, left: np.ndarray,
     ``left`` and ``right`` hold records like :meth:`Watch.records`, in any
     order; records at rows not in ``rows`` are ignored.
     """
-    left = np.unique(left[:, np.isin(left[0], rows)], axis=1)  # sorted by row
-    right = np.unique(right[:, np.isin(right[0], rows)], axis=1)
+    if not rows.size:
+        return rows
+    left, right = _at(left, rows), _at(right, rows)
     # rows s..f left of the wall f, rows f..e+1 right of it (both sorted by wall)
     ls, ns = _slopes(Z, left[0], left[1], left[0])
     rs, nr = _slopes(Z, right[0], right[0], right[1] + 1)
@@ -102,6 +103,13 @@ def failed(Z: np.ndarray, limit: np.ndarray, rows: np.ndarray, left: np.ndarray,
     # near no direction the engine's distance may be exactly 1 or not: do not rely on it
     close = (1.0 - cos <= limit[left[0, i]] + MARGIN) | (np.minimum(ns[i], nr[j]) < 2 * ZERO_NORM)
     return np.unique(left[0, i[close]])
+
+
+def _at(records: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """The records at ``rows`` (sorted), ordered by row."""
+    records = records[:, np.argsort(records[0], kind="stable")]
+    i = np.minimum(np.searchsorted(rows, records[0]), rows.size - 1)
+    return records[:, rows[i] == records[0]]
 
 
 def _slopes(Z: np.ndarray, origin: np.ndarray, lo: np.ndarray, hi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

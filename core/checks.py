@@ -23,6 +23,11 @@ def as_trajectory(features: object, *, name: str = "features") -> np.ndarray:
         raise ValueError(f"{name} has no columns (shape {X.shape})")
     if X.shape[0] < MIN_FRAMES:
         raise ValueError(f"{name} needs at least {MIN_FRAMES} frames, got {X.shape[0]}")
+    # a finite sum proves there is no NaN or inf (one anywhere makes the sum non-finite);
+    # a sum that merely overflows falls through to the element-wise check
+    with np.errstate(over="ignore", invalid="ignore"):
+        if np.isfinite(np.add.reduce(X, axis=None)):
+            return X
     bad = ~np.isfinite(X)
     if bad.any():
         row, col = np.argwhere(bad)[0]

@@ -55,7 +55,6 @@ class Watch:
     """
 
     def __init__(self, m: int, starts: np.ndarray, rows: np.ndarray) -> None:
-        self.rows = rows
         self.at = np.zeros(m + 2, bool)
         self.at[rows] = True
         i = np.searchsorted(starts, rows)

@@ -178,6 +178,7 @@ def test_match_is_one_to_one() -> None:
         (np.zeros((10, 0)), 60, "no columns"),
         (np.r_[np.zeros((5, 2)), [[np.nan, 0]]], 60, "NaN or infinite .* frame 5"),
         (np.r_[np.zeros((5, 2)), [[0, np.inf]]], 60, "NaN or infinite"),
+        (np.r_[np.full((5, 2), 1e308), [[np.inf, -np.inf]]], 60, "2 NaN or infinite"),  # the sum overflows too
         (np.zeros((10, 2)), 0, "fps must be a positive"),
         (np.zeros((10, 2)), -30, "fps must be a positive"),
         ([["a", "b"]] * 5, 60, "numeric"),
@@ -186,6 +187,11 @@ def test_match_is_one_to_one() -> None:
 def test_bad_input_is_rejected_with_a_reason(features_, fps, message) -> None:
     with pytest.raises(ValueError, match=message):
         core.segment(features_, fps)
+
+
+def test_huge_finite_values_are_not_taken_for_infinities() -> None:
+    X = np.full((5, 2), 1e308)  # its sum overflows
+    assert core.checks.as_trajectory(X) is X
 
 
 def test_unknown_method_and_variance_are_rejected() -> None:

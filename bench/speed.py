@@ -4,7 +4,8 @@
     python bench/speed.py --quick    # up to 10^5 rows
 
 1. ``core.segment`` on a CMU-sized take (6250 frames x 93 Euler channels,
-   real CMU motion from tests/data), fast HCC beside the naive transcription.
+   real CMU motion from tests/data), fast HCC beside the naive transcription,
+   with the number of rows tried as walls (:mod:`core.hcc_walls`).
 2. ``core.hcc.boundaries`` alone on smooth 8-D trajectories from 10^3 to 10^6
    rows, with the naive version where it finishes in reasonable time.
 """
@@ -24,7 +25,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 import core  # noqa: E402
-from core import bvh, features, hcc, hcc_naive, lowpass  # noqa: E402
+from core import bvh, features, hcc, hcc_naive, hcc_walls, lowpass  # noqa: E402
 
 CMU_FRAMES = 6250
 
@@ -78,11 +79,14 @@ def pipeline_table(repeats: int) -> str:
         stages = {k: statistics.median(r.timings[k] for r in runs) for k in ("lowpass", "pca", "hcc")}
         naive, naive_bounds = median_time(max(1, repeats // 3), naive_segment, X, fps)
         assert np.array_equal(naive_bounds, seg.boundaries)
+        Z = seg.trajectory
+        walls = hcc_walls.tentative(Z, np.ones(len(Z)), np.arange(len(Z) - 1))
         rows.append(
             [
                 f"{X.shape[0]} x {X.shape[1]} ({representation})",
                 seg.components,
                 seg.boundaries.size,
+                walls.size,
                 f"{stages['lowpass'] * 1e3:.1f}",
                 f"{stages['pca'] * 1e3:.1f}",
                 f"{stages['hcc'] * 1e3:.1f}",
@@ -91,7 +95,18 @@ def pipeline_table(repeats: int) -> str:
                 f"{naive / fast:.0f}x",
             ]
         )
-    header = ["take", "k", "boundaries", "lowpass ms", "pca ms", "hcc ms", "segment ms", "naive ms", "speed-up"]
+    header = [
+        "take",
+        "k",
+        "boundaries",
+        "walls",
+        "lowpass ms",
+        "pca ms",
+        "hcc ms",
+        "segment ms",
+        "naive ms",
+        "speed-up",
+    ]
     return table(header, rows)
 
 

@@ -5,7 +5,6 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.linalg import blas
 
 
 @dataclass(frozen=True)
@@ -20,7 +19,7 @@ class Reduction:
 def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     """Project centred rows onto the fewest components explaining >= ``variance``.
 
-    The components come from the eigenvectors of the centred scatter matrix
+    The components come from the SVD of the centred scatter matrix
     (dims x dims), which gives the same components and variances as the SVD
     of the centred rows at a fraction of the cost for tall takes.  Constant
     input has no variance to explain; it keeps one (zero) component so later
@@ -29,8 +28,7 @@ def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     if not 0 < variance <= 1:
         raise ValueError(f"variance share must lie in (0, 1], got {variance}")
     centred = X - X.mean(axis=0)
-    power, vectors = np.linalg.eigh(_scatter(centred))  # ascending; eigh reads the lower triangle
-    power, vectors = np.abs(power[::-1]), vectors[:, ::-1]
+    _, power, Vt = np.linalg.svd(centred.T @ centred, hermitian=True)
     total = power.sum()
     if total <= 1e-300:
         return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0)
@@ -39,12 +37,4 @@ def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     # being missed through rounding
     k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
     # as components x frames, then transposed: BLAS's fastest layout for this product
-    components = np.ascontiguousarray(vectors[:, :k].T)
-    return Reduction((components @ centred.T).T, k, float(share[k - 1]))
-
-
-def _scatter(C: np.ndarray) -> np.ndarray:
-    """``C.T @ C`` in its lower triangle, by BLAS ``syrk``: half the products of a full matrix product."""
-    if C.flags.f_contiguous:
-        return blas.dsyrk(1.0, C, trans=1, lower=1)
-    return blas.dsyrk(1.0, np.ascontiguousarray(C).T, trans=0, lower=1)  # the transpose is Fortran-ordered
+    return Reduction((Vt[:k] @ centred.T).T, k, float(share[k - 1]))

@@ -173,7 +173,7 @@ def test_the_heap_loop_takes_over_from_a_partial_batched_run() -> None:
     min_batch=st.sampled_from([0, hcc_batches.MIN_BATCH]),
 )
 def test_tentative_walls_equal_the_oracle(seed: int, n: int, k: int, kind: str, min_batch: float) -> None:
-    """Every cusp a wall (however short the parts), failed walls dropped: still HCC's clusters."""
+    """Every cusp a wall (however short the parts), the stretches around failed ones run again: still HCC's clusters."""
     Z = trajectory(seed, n, k, kind)
     limit, start = limits_and_starts(seed, n)
     for threshold, starts in ((np.ones(n), np.arange(n - 1)), (limit, start)):

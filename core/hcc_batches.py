@@ -216,7 +216,7 @@ def merge(
         cand, ck = by_pos[order], kb[order]
 
         # 2. in that order a pair is stale once a pair sharing one of its clusters has merged
-        rank[by_pos[order]] = ar[: order.size]  # (the rank scratch, reset below)
+        rank[cand] = ar[: order.size]  # (the rank scratch, reset below)
         acc = _first_come(by_pos, rank[by_pos], nxt)
         rank[by_pos] = none
         A, D = cand[acc], ck[acc]

@@ -31,13 +31,18 @@ def trajectory(seed: int, n: int, k: int, kind: str) -> np.ndarray:
     raise AssertionError(kind)
 
 
+KINDS = st.sampled_from(["walk", "smooth", "plateaus", "piecewise"])
+#: the random trajectories the fast HCC and its batches are held to the oracle on
+RANDOM_TRAJECTORIES = {
+    "seed": st.integers(0, 2**32 - 1),
+    "n": st.integers(3, 300),
+    "k": st.integers(1, 6),
+    "kind": KINDS,
+}
+
+
 @settings(max_examples=200, deadline=None)
-@given(
-    seed=st.integers(0, 2**32 - 1),
-    n=st.integers(3, 300),
-    k=st.integers(1, 6),
-    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
-)
+@given(**RANDOM_TRAJECTORIES)
 def test_fast_equals_oracle_on_random_trajectories(seed: int, n: int, k: int, kind: str) -> None:
     Z = trajectory(seed, n, k, kind)
     np.testing.assert_array_equal(hcc.boundaries(Z), hcc_naive.boundaries(Z))
@@ -103,7 +108,7 @@ def limits_and_starts(seed: int, n: int) -> tuple[np.ndarray, np.ndarray]:
     seed=st.integers(0, 2**32 - 1),
     n=st.integers(3, 200),
     k=st.integers(1, 4),
-    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
+    kind=KINDS,
 )
 def test_per_row_thresholds_and_start_partitions_equal_the_oracle(seed: int, n: int, k: int, kind: str) -> None:
     """HCC+ drives the same clustering with a threshold per row and coarser starting clusters."""
@@ -131,12 +136,7 @@ def batches_alone(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.
 
 
 @settings(max_examples=200, deadline=None)
-@given(
-    seed=st.integers(0, 2**32 - 1),
-    n=st.integers(3, 300),
-    k=st.integers(1, 6),
-    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
-)
+@given(**RANDOM_TRAJECTORIES)
 def test_batched_merges_alone_equal_the_oracle(seed: int, n: int, k: int, kind: str) -> None:
     Z = trajectory(seed, n, k, kind)
     np.testing.assert_array_equal(batches_alone(Z), hcc_naive.boundaries(Z))
@@ -169,7 +169,7 @@ def test_the_heap_loop_takes_over_from_a_partial_batched_run() -> None:
     seed=st.integers(0, 2**32 - 1),
     n=st.integers(3, 300),
     k=st.integers(1, 4),
-    kind=st.sampled_from(["walk", "smooth", "plateaus", "piecewise"]),
+    kind=KINDS,
     min_batch=st.sampled_from([0, hcc_batches.MIN_BATCH]),
 )
 def test_tentative_walls_equal_the_oracle(seed: int, n: int, k: int, kind: str, min_batch: float) -> None:

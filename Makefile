@@ -18,6 +18,15 @@ test: lint test-core $(addprefix test-blender-,$(BLENDERS))
 	.venvs/$*/bin/python -m pip install --quiet -r $<
 	touch $@
 
+# the dev venv also holds this checkout as the package ``mocapseg`` (editable), the one way tests and benches import it
+.venvs/dev/.ready: requirements/dev.txt pyproject.toml
+	rm -rf .venvs/dev
+	$(PYTHON) -m venv .venvs/dev
+	.venvs/dev/bin/python -m pip install --quiet --upgrade pip
+	.venvs/dev/bin/python -m pip install --quiet -r requirements/dev.txt
+	.venvs/dev/bin/python -m pip install --quiet --no-deps --no-build-isolation -e .
+	touch $@
+
 lint: .venvs/dev/.ready
 	.venvs/dev/bin/ruff check .
 

@@ -11,20 +11,17 @@ split into 100 primitive actions (``api.split``).
 
 from __future__ import annotations
 
-import importlib
 import statistics
-import sys
 import tempfile
 import time
 from pathlib import Path
 
+import bpy
+import numpy as np
+
+from mocapseg.mocapseg_addon import action_io, api, pose_features
+
 ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
-
-import bpy  # noqa: E402
-import numpy as np  # noqa: E402
-
-import mocapseg_batch  # noqa: E402
 
 FRAMES = 6250
 
@@ -47,10 +44,6 @@ def median(fn, repeats: int = 5) -> float:
 
 
 def main() -> None:
-    mocapseg_batch.load_package()
-    api = importlib.import_module("mocapseg.mocapseg_addon.api")
-    action_io = importlib.import_module("mocapseg.mocapseg_addon.action_io")
-    pose_features = importlib.import_module("mocapseg.mocapseg_addon.pose_features")
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "long.bvh"
         long_take(path)

@@ -10,20 +10,18 @@ against resampling to 60 fps and against small noise on the joint angles.
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
 import numpy as np
+import speed
+import synthetic
 from scipy import signal
 
+from mocapseg import core
+from mocapseg.core import features
+from mocapseg.dev import bvh, evaluate
+
 HERE = Path(__file__).resolve().parent
-sys.path[:0] = [str(HERE.parent), str(HERE)]
-
-import speed  # noqa: E402
-import synthetic  # noqa: E402
-
-import core  # noqa: E402
-from core import bvh, evaluate, features  # noqa: E402
 
 
 def seconds(X: np.ndarray, fps: float) -> np.ndarray:

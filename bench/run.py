@@ -15,22 +15,20 @@ Writes bench/results.md, bench/f1.png and bench/time.png, and prints the tables.
 from __future__ import annotations
 
 import argparse
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
+import ruptures
+import speed
+import synthetic
 from scipy import signal
 
+from mocapseg import core
+from mocapseg.core import baselines, features
+from mocapseg.dev import bvh, evaluate
+
 HERE = Path(__file__).resolve().parent
-sys.path[:0] = [str(HERE.parent), str(HERE)]
-
-import ruptures  # noqa: E402
-import speed  # noqa: E402
-import synthetic  # noqa: E402
-
-import core  # noqa: E402
-from core import baselines, bvh, evaluate, features  # noqa: E402
 
 EVAL_SEEDS = (0, 1, 2, 3, 4)
 TUNE_SEEDS = (100, 101)
@@ -69,7 +67,7 @@ METHODS = {
 
 def reduce(X: np.ndarray, fps: float) -> np.ndarray:
     """Every method sees the same filtered, PCA-reduced trajectory."""
-    return core.pca.reduce(core.lowpass.lowpass(X, fps), 0.8).Z
+    return core.pca.reduce(core.lowpass.lowpass(X, fps, 3.0, 5), 0.8).Z
 
 
 # --- synthetic quality --------------------------------------------------------------------------

@@ -4,28 +4,28 @@
     python bench/speed.py --quick    # up to 10^5 rows
 
 1. ``core.segment`` on a CMU-sized take (6250 frames x 93 Euler channels,
-   real CMU motion from tests/data), fast HCC beside the naive transcription,
-   with the number of rows tried as walls (:mod:`core.hcc_walls`).
-2. ``core.hcc.boundaries`` alone on smooth 8-D trajectories from 10^3 to 10^6
-   rows, with the naive version where it finishes in reasonable time.
+   real CMU motion from tests/data), HCC beside the naive transcription
+   (``mocapseg.dev.oracle``) in the same run.  Target: <= 100 ms, >= 30x.
+2. ``core.hcc.levels`` (the whole hierarchy) on smooth 8-D trajectories from
+   10^3 to 10^6 rows, with its peak memory and the naive version where it
+   finishes in reasonable time.  Target: <= 4 s at 10^5 rows.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import time
 import tracemalloc
 from pathlib import Path
 
 import numpy as np
 
-ROOT = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(ROOT))
+from mocapseg import core
+from mocapseg.core import features, hcc, lowpass
+from mocapseg.dev import bvh, oracle
 
-import core  # noqa: E402
-from core import bvh, features, hcc, hcc_naive, hcc_walls, lowpass  # noqa: E402
+ROOT = Path(__file__).resolve().parents[1]
 
 CMU_FRAMES = 6250
 
@@ -59,8 +59,9 @@ def median_time(repeats: int, fn, *args):
 
 def naive_segment(X: np.ndarray, fps: float) -> np.ndarray:
     """The same pipeline with the naive HCC."""
-    Z = core.pca.reduce(lowpass.lowpass(X, fps), 0.8).Z
-    return hcc_naive.boundaries(Z)
+    moving = np.flatnonzero((X != X[0]).any(axis=0))
+    Z = core.pca.reduce(lowpass.lowpass(X[:, moving], fps, 3.0, 5), 0.8).Z
+    return oracle.boundaries(Z)
 
 
 def table(header: list[str], rows: list[list[str]]) -> str:
@@ -79,14 +80,11 @@ def pipeline_table(repeats: int) -> str:
         stages = {k: statistics.median(r.timings[k] for r in runs) for k in ("lowpass", "pca", "hcc")}
         naive, naive_bounds = median_time(max(1, repeats // 3), naive_segment, X, fps)
         assert np.array_equal(naive_bounds, seg.boundaries)
-        Z = seg.trajectory
-        walls = hcc_walls.tentative(Z, np.ones(len(Z)), np.arange(len(Z) - 1))
         rows.append(
             [
                 f"{X.shape[0]} x {X.shape[1]} ({representation})",
                 seg.components,
                 seg.boundaries.size,
-                walls.size,
                 f"{stages['lowpass'] * 1e3:.1f}",
                 f"{stages['pca'] * 1e3:.1f}",
                 f"{stages['hcc'] * 1e3:.1f}",
@@ -99,7 +97,6 @@ def pipeline_table(repeats: int) -> str:
         "take",
         "k",
         "boundaries",
-        "walls",
         "lowpass ms",
         "pca ms",
         "hcc ms",
@@ -110,35 +107,27 @@ def pipeline_table(repeats: int) -> str:
     return table(header, rows)
 
 
-def heap_only(Z: np.ndarray) -> list[tuple[int, int]]:
-    """HCC's heap loop from single velocities, without the vectorised first phase."""
-    return hcc._one_at_a_time(Z, [1.0] * len(Z), np.arange(len(Z) - 1))
-
-
 def scaling_table(sizes: list[int], repeats: int) -> str:
     rows = []
     previous = None
     for n in sizes:
         Z = smooth_trajectory(n)
         reps = repeats if n <= 100_000 else 1
-        t, _ = median_time(reps, hcc.boundaries, Z)
+        t, level = median_time(reps, hcc.levels, Z)
         tracemalloc.start()
-        b = hcc.boundaries(Z)
+        hcc.levels(Z)
         peak = tracemalloc.get_traced_memory()[1]
         tracemalloc.stop()
-        naive = heap = "-"
-        if n <= 100_000:
-            th, spans = median_time(1, heap_only, Z)
-            assert np.array_equal([last for _, last in spans[:-1]], b)
-            heap = f"{th:.2f}"
+        b = np.flatnonzero(level > 1.0)
+        naive = "-"
         if n <= 10_000:
-            tn, naive_bounds = median_time(1, hcc_naive.boundaries, Z)
+            tn, naive_bounds = median_time(1, oracle.boundaries, Z)
             assert np.array_equal(naive_bounds, b)
             naive = f"{tn:.2f}"
         growth = f"{t / previous:.1f}x" if previous else ""
         previous = t
-        rows.append([f"{n:,}", f"{t:.3f}", f"{t / n * 1e6:.1f}", growth, heap, naive, f"{peak / 2**20:.0f}", b.size])
-    header = ["rows (k=8)", "fast s", "us/row", "growth x10", "heap loop only s", "naive s", "peak MiB", "boundaries"]
+        rows.append([f"{n:,}", f"{t:.3f}", f"{t / n * 1e6:.1f}", growth, naive, f"{peak / 2**20:.0f}", b.size])
+    header = ["rows (k=8)", "levels s", "us/row", "growth x10", "naive s (t=1)", "peak MiB", "boundaries at 90°"]
     return table(header, rows)
 
 
@@ -151,7 +140,7 @@ def main() -> None:
     print(pipeline_table(args.repeats))
     print()
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
-    print("core.hcc.boundaries alone, smooth 8-D trajectories:")
+    print("core.hcc.levels alone (the whole hierarchy), smooth 8-D trajectories:")
     print(scaling_table(sizes, max(3, args.repeats // 2)))
 
 

@@ -23,8 +23,9 @@ from pathlib import Path
 import numpy as np
 from scipy import signal
 
-import core
-from core import bvh, features
+from mocapseg import core
+from mocapseg.core import features
+from mocapseg.dev import bvh
 
 ROOT = Path(__file__).resolve().parents[1]
 REGIMES = ("stops", "co-articulated", "any-turn")

@@ -8,23 +8,23 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.lowpass`   zero-phase Butterworth low-pass
 - :mod:`.pca`       principal components up to a variance share
 - :mod:`.cosine`    velocities and cosine distance
-- :mod:`.hcc`       hierarchical cosine clustering (the method); :mod:`.hcc_batches` its vectorised first
-                    phase, :mod:`.hcc_walls` the rows that split a take into independent parts
+- :mod:`.hcc`       hierarchical cosine clustering (the method), with every row's level in the hierarchy
 - :mod:`.hccplus`   HCC told where the trajectory bends and rests (beyond the paper)
 - :mod:`.baselines` the paper's velocity and curvature baselines
-- :mod:`.evaluate`  precision / recall / F1 against reference boundaries
-- :mod:`.segment`   the whole pipeline, :func:`segment`
+- :mod:`.settings`  every parameter, its default and range, once
+- :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity after the fact
 """
 
-from . import baselines, cosine, evaluate, features, hcc, hccplus, lowpass, pca
-from .segment import METHODS, Segmentation, segment
+from . import baselines, cosine, features, hcc, hccplus, lowpass, pca
+from .pipeline import Segmentation, segment
+from .settings import METHODS, Settings
 
 __all__ = [
     "METHODS",
     "Segmentation",
+    "Settings",
     "baselines",
     "cosine",
-    "evaluate",
     "features",
     "hcc",
     "hccplus",

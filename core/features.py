@@ -64,35 +64,32 @@ def to_rotation(values: np.ndarray, mode: str) -> Rotation:
     return Rotation.from_rotvec(unit * angle)
 
 
-def _multiply(p: np.ndarray, q: np.ndarray) -> np.ndarray:
-    """Hamilton products of (w, x, y, z) rows."""
-    pw, px, py, pz = p.T
-    qw, qx, qy, qz = q.T
-    return np.stack(
-        [
-            pw * qw - px * qx - py * qy - pz * qz,
-            pw * qx + px * qw + py * qz - pz * qy,
-            pw * qy - px * qz + py * qw + pz * qx,
-            pw * qz + px * qy - py * qx + pz * qw,
-        ],
-        axis=1,
+def _multiply(p: tuple[np.ndarray, ...], q: tuple[np.ndarray, ...]) -> tuple[np.ndarray, ...]:
+    """Hamilton products of quaternions given as their (w, x, y, z) component arrays."""
+    pw, px, py, pz = p
+    qw, qx, qy, qz = q
+    return (
+        pw * qw - px * qx - py * qy - pz * qz,
+        pw * qx + px * qw + py * qz - pz * qy,
+        pw * qy - px * qz + py * qw + pz * qx,
+        pw * qz + px * qy - py * qx + pz * qw,
     )
 
 
 def _euler_quaternions(angles: np.ndarray, order: str) -> np.ndarray:
-    """(w, x, y, z) of Euler angles (columns x, y, z): the first axis of ``order`` is applied first.
+    """(w, x, y, z) rows of Euler angles (columns x, y, z): the first axis of ``order`` is applied first.
 
-    Composed from the three axis rotations directly: an order of magnitude
-    faster than building a scipy ``Rotation`` for long takes.
+    Composed from the three axis rotations directly, component by component:
+    an order of magnitude faster than building a scipy ``Rotation`` for long takes.
     """
     q = None
     for axis in order:
         half = angles[:, "XYZ".index(axis)] / 2
-        step = np.zeros((len(angles), 4))
-        step[:, 0] = np.cos(half)
-        step[:, 1 + "XYZ".index(axis)] = np.sin(half)
-        q = step if q is None else _multiply(step, q)
-    return q
+        zero = np.zeros_like(half)
+        step = [np.cos(half), zero, zero, zero]
+        step[1 + "XYZ".index(axis)] = np.sin(half)
+        q = tuple(step) if q is None else _multiply(tuple(step), q)
+    return np.column_stack(q)
 
 
 def bone_features(values: np.ndarray, mode: str, representation: str = "quaternion") -> np.ndarray:

@@ -6,180 +6,135 @@ distance is <= 1; when every adjacent distance exceeds 1 (an angle above
 90 degrees) the clusters are the motion primitives.
 
 A cluster is a run of velocities ``s..e``; it covers rows ``s..e+1`` and its
-vector is the least-squares slope of those rows against the row index.
+vector is the least-squares slope of those rows against the row index.  The
+row where two clusters meet is the boundary between them.
 
-Speed comes in two phases.  On takes of ``hcc_batches.MIN_ROWS`` rows or
-more, :mod:`.hcc_batches` first does the merges in exact vectorised batches
-(runs of merges that only use distances known when the run starts), while
-such runs are long, with the take split at walls (:mod:`.hcc_walls`: rows
-HCC never merges across, checked after the run) so that each part runs on
-its own.  A heap of adjacent-pair distances with lazy invalidation then
-finishes from the partition reached: O(n log n) merges.
-Each cluster keeps two sums over the rows it *owns*
-(``s..e``; row ``e+1`` belongs to the next cluster): of ``z``, and of
-``(t - s) z`` with time counted from the cluster's own first row, so a merge
-and a slope each cost O(k).  The local origin keeps those sums near the
-data's magnitude, where global prefix sums of ``t * z`` would lose digits to
-cancellation on long takes.  :mod:`.hcc_naive` is the literal transcription
-used as the test oracle; both phases, alone or together, return identical
-boundaries to it.
+One heap loop does every merge: a heap of adjacent-pair distances with lazy
+invalidation, O(n log n) merges, each O(k) from two sums per cluster over
+the rows it owns (``s..e``; row ``e+1`` belongs to the next cluster): of
+``z``, and of ``(t - s) z`` with time counted from the cluster's own first
+row, which keeps the sums near the data's magnitude on long takes.
+
+HCC's merge order does not depend on where it stops, so running the loop
+until one cluster is left gives the whole hierarchy at once: a row's
+*level* is the largest distance merged up to and including the merge that
+removed it as a boundary, and the row is a boundary at threshold ``t``
+exactly when its level is above ``t`` (:func:`levels`).
 """
 
 from __future__ import annotations
 
+import gc
 import heapq
+import itertools
 import math
-import operator
 
 import numpy as np
 
-from . import hcc_batches, hcc_walls
 from .checks import as_trajectory
-from .cosine import ZERO_NORM, adjacent
+from .cosine import adjacent, between, norm, norms
 
 
-def _limits(threshold: float | np.ndarray, n: int) -> np.ndarray:
+def _limits(threshold: float | np.ndarray, n: int) -> list[float]:
     if np.ndim(threshold) == 0:
-        return np.full(n, float(threshold))
+        return [float(threshold)] * n
     limits = np.asarray(threshold, dtype=np.float64)
     if limits.shape != (n,):
         raise ValueError(f"threshold must be a number or one value per row ({n}), got shape {limits.shape}")
-    return limits
+    return limits.tolist()
 
 
-def _start_partition(Z: np.ndarray, start: np.ndarray | None) -> np.ndarray:
-    m = len(Z) - 1
+def _starts(n: int, start: np.ndarray | None) -> list[int]:
     if start is None:
-        return np.arange(m)
+        return list(range(n - 1))
     starts = np.unique(np.asarray(start, dtype=np.int64))
-    if starts[0] != 0 or starts[-1] >= m:
-        raise ValueError(f"start rows must begin at 0 and lie below {m}, got {starts[0]}..{starts[-1]}")
-    return starts
+    if starts.size == 0 or starts[0] != 0 or starts[-1] >= n - 1:
+        raise ValueError(f"start rows must begin at 0 and lie below {n - 1}")
+    return starts.tolist()
 
 
-def clusters(
-    Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None
-) -> list[tuple[int, int]]:
-    """Final clusters as ``(first_row, last_row)`` pairs covering every row of ``Z``.
+def _slope(total: list[float], moment: list[float], last_row: list[float], n: int) -> list[float]:
+    """Least-squares slope of the ``n + 1`` rows from sums over the first ``n`` and the row after them.
 
-    ``threshold`` is the cosine distance up to which adjacent clusters merge:
-    1.0, a right angle, in the paper.  It may also be one value per row,
-    applying to the pair of clusters that meet at that row.  ``start``
-    (first rows of clusters, from 0) begins from coarser clusters than single
-    velocities.  Both are for HCC+; the paper's HCC uses neither.
+    Over rows ``t = 0..n`` (local time) with centre ``h = n / 2``: the sum of
+    ``(t - h) z`` is ``moment + h (z_n - total)``, divided by the sum of
+    ``(t - h)^2``, ``n (n + 1) (n + 2) / 12``.  On integer-valued rows both are
+    exact, so the slope is one correctly rounded division (as in the oracle).
     """
-    Z = as_trajectory(Z, name="Z")
-    limit = _limits(threshold, len(Z))
-    starts = _start_partition(Z, start)
-    if len(Z) < hcc_batches.MIN_ROWS:
-        return _one_at_a_time(Z, limit.tolist(), starts)
-    return _walled(Z, limit, starts)
+    h = n / 2.0
+    den = n * (n + 1) * (n + 2) / 12.0
+    return [(m + h * (z - t)) / den for m, t, z in zip(moment, total, last_row)]
 
 
-def _walled(
-    Z: np.ndarray,
-    limit: np.ndarray,
-    starts: np.ndarray,
-    min_batch: float = hcc_batches.MIN_BATCH,
-    min_part: float = hcc_walls.MIN_PART,
-) -> list[tuple[int, int]]:
-    """Both phases with merging forbidden at tentative walls, which are checked afterwards.
-
-    Where a wall fails its check, the stretch between the nearest walls that
-    held is run again on its own and those walls are checked again; should
-    one of them fail too, the whole take is run without walls (:mod:`.hcc_walls`).
-    """
-    walls = hcc_walls.tentative(Z, limit, starts, min_part)
-    spans, left, right = _run(Z, limit, starts, walls, min_batch)
-    bad = hcc_walls.failed(Z, limit, walls, left, right) if walls.size else walls
-    if not bad.size:
-        return spans
+def _sums(Z: np.ndarray, starts: list[int]) -> tuple[list, list, np.ndarray]:
+    """Per cluster starting at each of ``starts``: the sums over its owned rows (as lists) and its slope."""
     m = len(Z) - 1
-    edges = np.r_[0, np.setdiff1d(walls, bad), m]
-    redo = np.unique(np.searchsorted(edges, bad) - 1)  # stretches edges[r]..edges[r + 1] holding a failed wall
-    kept = [(a, b) for a, b in spans if not any(edges[r] <= a and b <= edges[r + 1] for r in redo.tolist())]
-    recheck = []
-    for lo, hi in zip(edges[redo].tolist(), edges[redo + 1].tolist()):
-        again, inner_left, inner_right = _stretch(Z, limit, starts, lo, hi, min_batch)
-        kept += again
-        # the side of each bounding wall that was run again is known only from this run
-        left = np.concatenate([left[:, left[0] != hi], inner_left], axis=1)
-        right = np.concatenate([right[:, right[0] != lo], inner_right], axis=1)
-        recheck += [w for w in (lo, hi) if 0 < w < m]
-    if hcc_walls.failed(Z, limit, np.unique(recheck), left, right).size:
-        return _run(Z, limit, starts, walls[:0], min_batch)[0]
-    return sorted(kept)
+    first = np.asarray(starts)
+    lengths = np.diff(np.append(first, m))
+    local = np.arange(m) - np.repeat(first, lengths)  # time from each cluster's own first row
+    totals = np.add.reduceat(Z[:m], first, axis=0)
+    moments = np.add.reduceat(local[:, None] * Z[:m], first, axis=0)
+    totals, moments = totals.tolist(), moments.tolist()
+    # a single velocity is its own slope (what _slope gives for n = 1, bit for bit); longer clusters are fitted
+    slopes = Z[first + 1] - Z[first]
+    for i in np.flatnonzero(lengths > 1).tolist():
+        slopes[i] = _slope(totals[i], moments[i], Z[first[i] + lengths[i]].tolist(), int(lengths[i]))
+    return totals, moments, slopes
 
 
-def _run(
-    Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, walls: np.ndarray, min_batch: float
-) -> tuple[list[tuple[int, int]], np.ndarray, np.ndarray]:
-    """HCC with merging forbidden at ``walls``: its clusters and the clusters recorded beside each wall."""
-    run = limit.copy()
-    run[walls] = -np.inf
-    watch = hcc_walls.Watch(len(Z) - 1, starts, walls) if walls.size else None
-    spans = _one_at_a_time(Z, run.tolist(), hcc_batches.merge(Z, run, starts, min_batch, watch), watch)
-    if watch is None:
-        return spans, np.empty((2, 0), np.int64), np.empty((2, 0), np.int64)
-    return spans, *watch.records()
+def slopes(Z: np.ndarray, edges: list[int]) -> np.ndarray:
+    """Least-squares slope of each segment ``edges[i]..edges[i+1]`` of ``Z`` (rows), as HCC computes them."""
+    return _sums(np.asarray(Z, dtype=np.float64), list(edges[:-1]))[2]
 
 
-def _stretch(
-    Z: np.ndarray, limit: np.ndarray, starts: np.ndarray, lo: int, hi: int, min_batch: float
-) -> tuple[list[tuple[int, int]], np.ndarray, np.ndarray]:
-    """HCC between the walls ``lo`` and ``hi`` alone: its clusters, and the clusters recorded inside each wall.
+def _merge(Z: np.ndarray, limit: list[float], starts: list[int]) -> tuple[np.ndarray, list[int]]:
+    """:func:`_loop` with the cyclic garbage collector paused: the loop makes no cycles, only many small
+    lists, whose collections would cost a quarter of the time on long takes."""
+    paused = gc.isenabled()
+    gc.disable()
+    try:
+        return _loop(Z, limit, starts)
+    finally:
+        if paused:
+            gc.enable()
 
-    One velocity beyond each wall (when there is one) makes the wall an inner
-    row, so the run records the clusters that grow against it.
+
+def _loop(Z: np.ndarray, limit: list[float], starts: list[int]) -> tuple[np.ndarray, list[int]]:
+    """Run HCC from the clusters beginning at ``starts`` until nothing may merge.
+
+    ``limit[r]`` is the largest distance at which the two clusters meeting
+    at row ``r`` may merge (all ``inf``: the loop ends with one cluster).
+    Returns every row's level (``inf`` where it is still a boundary, 0 where
+    it never was one) and the rows that are still boundaries.
     """
-    m = len(Z) - 1
-    a, b = lo - (lo > 0), hi + (hi < m)
-    walls = np.array([w - a for w in (lo, hi) if 0 < w < m], np.int64)
-    inside = starts[(starts >= lo) & (starts < hi)] - a
-    sub = np.unique(np.r_[0, inside, walls])  # the velocities beyond the walls stand alone
-    spans, left, right = _run(Z[a : b + 1], limit[a : b + 1], sub, walls, min_batch)
-    spans = [(s + a, e + a) for s, e in spans if lo <= s + a and e + a <= hi]
-    inner_left = left[:, left[0] == hi - a] + a
-    inner_right = right[:, right[0] == lo - a] + a
-    return spans, inner_left, inner_right
-
-
-def _one_at_a_time(
-    Z: np.ndarray, limit: list[float], starts: np.ndarray, watch: hcc_walls.Watch | None = None
-) -> list[tuple[int, int]]:
-    """HCC's heap loop from the partition ``starts`` to the end, telling ``watch`` of clusters at its walls."""
-    m = len(Z) - 1  # number of velocities
-    stops = np.append(starts[1:], m)  # where each cluster meets the next: one past its owned rows
-    sums, moments, slopes = hcc_batches.partition_sums(Z, starts)
-    # right[a]: distance from the cluster starting at a to the next one; the
-    # heap holds (distance, a) for pairs that may merge, and an entry is
-    # current iff it equals right[a] (None once a has been absorbed)
-    gaps = [*adjacent(slopes).tolist(), math.inf]
-    heap = [(d, a) for a, stop, d in zip(starts.tolist(), stops.tolist(), gaps) if d <= limit[stop]]
-    if not heap:  # nothing may merge (the batches got to the end): these are the clusters
-        return list(zip(starts.tolist(), stops.tolist()))
-    # a merged slope reads the row just past the merged cluster: always a start, or the last row
-    rows: list[list[float] | None] = [None] * (m + 1)
-    for i, row in zip(starts.tolist(), Z[starts].tolist()):
-        rows[i] = row
-    rows[m] = Z[m].tolist()
-    norms = np.linalg.norm(slopes, axis=1).tolist()
-    # Per cluster, over its owned rows s..e: the sum of z (total), and the sum
-    # of (t - s) z with t counted from the cluster's own start s (moment).
-    # A local origin keeps magnitudes near the data's.
-    slope, norm, right, total, moment = [None] * m, [0.0] * m, [None] * m, [None] * m, [None] * m
-    end, nxt, prv = [0] * m, [m] * m, [-1] * m
-    previous = -1
-    columns = zip(starts.tolist(), stops.tolist(), gaps, slopes.tolist(), norms, sums.tolist(), moments.tolist())
-    for a, stop, d, v, nv, su, mo in columns:
-        slope[a], norm[a], right[a], total[a], moment[a] = v, nv, d, su, mo
-        end[a], nxt[a], prv[a] = stop - 1, stop, previous
-        previous = a
-    zero, mul, hypot = ZERO_NORM, operator.mul, math.hypot
-
+    n = len(Z)
+    m = n - 1  # velocities
+    rows = Z.tolist()
+    stops = [*starts[1:], m]
+    # per cluster, at its first velocity a: the sums over the rows it owns, its slope and its length, the next
+    # cluster's start (m past the last; the cluster owns rows a..nxt[a]-1) and the previous one's start (-1)
+    # (the first slopes, lengths and distances come from cosine's array forms, equal to the loop's bit for bit)
+    # right[a]: distance from cluster a to the next; a heap entry (d, a) is current iff right[a] == d
+    total: list = [None] * m
+    moment: list = [None] * m
+    slope: list = [None] * m
+    length, right = [0.0] * m, [None] * m
+    nxt, prv = [m] * m, [-1] * m
+    sums, moments, first_slopes = _sums(Z, starts)
+    gaps = [*adjacent(first_slopes).tolist(), None]
+    columns = (sums, moments, first_slopes.tolist(), norms(first_slopes).tolist(), gaps)
+    heap = []
+    for previous, a, b, t, mo, v, nv, d in zip([-1, *starts], starts, stops, *columns):
+        total[a], moment[a], slope[a], length[a], right[a] = t, mo, v, nv, d
+        nxt[a], prv[a] = b, previous
+        if b < m and d <= limit[b]:
+            heap.append((d, a))
     heapq.heapify(heap)
-    pop, push = heapq.heappop, heapq.heappush
-    watched = watch.at.tolist() if watch is not None else None
+    level = [0.0] * n
+    for b in stops[:-1]:
+        level[b] = math.inf
+    top = 0.0  # the largest distance merged so far
+    pop, push, fit, dist, size = heapq.heappop, heapq.heappush, _slope, between, norm
     while heap:
         d, a = pop(heap)
         if right[a] != d:
@@ -187,52 +142,63 @@ def _one_at_a_time(
         b = nxt[a]
         if d > limit[b]:
             continue  # stale, though equal in value: a's neighbour changed to one it may not merge with
-        # merge b into a: b's rows sit na steps after a's origin
-        e = end[b]
-        na = b - a  # rows a owns: a..b-1
-        n = e - a + 1
-        sa, sb = total[a], total[b]
-        mo = [p + q + na * y for p, q, y in zip(moment[a], moment[b], sb)]
-        su = [x + y for x, y in zip(sa, sb)]
-        scale = 12.0 / ((n + 1) * n * (n + 2))
-        h = n / 2.0
-        # slope of rows s..e+1: sum of (t - centre) z over them, over sum of (t - centre)^2
-        s = [(p + h * (r - q)) * scale for p, q, r in zip(mo, su, rows[e + 1])]
-        ns = hypot(*s)
-        total[a], moment[a], end[a], slope[a], norm[a] = su, mo, e, s, ns
-        right[b] = total[b] = moment[b] = slope[b] = None  # retire the absorbed cluster
-        if watched is not None:
-            if watched[e + 1]:
-                watch.left.append((e + 1, a))
-            if watched[a]:
-                watch.right.append((a, e))
-        after = nxt[b]
+        if d > top:
+            top = d
+        level[b] = top
+        # merge b into a: b's rows sit b - a steps after a's origin
+        after, shift, tb = nxt[b], b - a, total[b]
+        moment[a] = [p + q + shift * y for p, q, y in zip(moment[a], moment[b], tb)]
+        total[a] = [x + y for x, y in zip(total[a], tb)]
+        s = slope[a] = fit(total[a], moment[a], rows[after], after - a)
+        ns = length[a] = size(s)
+        right[b] = None  # b is absorbed: its heap entries are stale
         nxt[a] = after
         if after < m:
             prv[after] = a
-            nc = norm[after]
-            d = 1.0 if ns < zero or nc < zero else 1.0 - sum(map(mul, s, slope[after])) / (ns * nc)
-            right[a] = d
+            d = right[a] = dist(s, ns, slope[after], length[after])
             if d <= limit[after]:
                 push(heap, (d, a))
         else:
-            right[a] = math.inf
+            right[a] = None
         before = prv[a]
         if before >= 0:
-            nc = norm[before]
-            d = 1.0 if ns < zero or nc < zero else 1.0 - sum(map(mul, slope[before], s)) / (nc * ns)
-            right[before] = d
+            d = right[before] = dist(slope[before], length[before], s, ns)
             if d <= limit[a]:
                 push(heap, (d, before))
+    out, a = [], 0
+    while nxt[a] < m:
+        a = nxt[a]
+        out.append(a)
+    return np.array(level), out
 
-    out = []
-    s = 0
-    while s < m:
-        out.append((s, end[s] + 1))
-        s = nxt[s]
-    return out
+
+def levels(Z: np.ndarray) -> np.ndarray:
+    """Every row's level in cosine-distance units (0..2): the row is a boundary at ``t`` iff its level is > ``t``.
+
+    Rows 0 and ``len(Z) - 1`` are never boundaries (level 0).
+    """
+    Z = as_trajectory(Z, name="Z")
+    level, _ = _merge(Z, [math.inf] * len(Z), _starts(len(Z), None))
+    return level
 
 
 def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None) -> np.ndarray:
-    """HCC boundaries of a reduced trajectory ``Z`` (frames x k): the last row of every cluster but the last."""
-    return np.array([last for _, last in clusters(Z, threshold, start)[:-1]], dtype=np.int64)
+    """HCC boundaries of a reduced trajectory ``Z`` (frames x k): the rows where final clusters meet.
+
+    ``threshold`` is the cosine distance up to which adjacent clusters merge
+    (1.0, a right angle, in the paper), or one value per row for the pair of
+    clusters meeting there.  ``start`` (first rows of clusters, from 0)
+    begins from coarser clusters than single velocities.  Per-row thresholds
+    and ``start`` are for HCC+; the paper's HCC uses neither.
+    """
+    Z = as_trajectory(Z, name="Z")
+    _, rows = _merge(Z, _limits(threshold, len(Z)), _starts(len(Z), start))
+    return np.array(rows, dtype=np.int64)
+
+
+def clusters(
+    Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None
+) -> list[tuple[int, int]]:
+    """Final clusters as ``(first_row, last_row)`` pairs covering every row of ``Z``; see :func:`boundaries`."""
+    edges = [0, *boundaries(Z, threshold, start).tolist(), len(as_trajectory(Z, name="Z")) - 1]
+    return list(itertools.pairwise(edges))

@@ -59,14 +59,19 @@ def holds(Z: np.ndarray, fps: float, rest: float = REST) -> list[tuple[int, int]
     return runs(slow)
 
 
-def boundaries(Z: np.ndarray, fps: float, *, rest: float = REST, bend: float = BEND, turn: float = TURN) -> np.ndarray:
-    """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) sampled at ``fps``."""
+def boundaries(
+    Z: np.ndarray, fps: float, *, rest: float = REST, bend: float = BEND, turn: float = TURN, threshold: float = 1.0
+) -> np.ndarray:
+    """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) sampled at ``fps``.
+
+    ``threshold`` replaces the paper's rule (1.0, a right angle) away from bends and holds.
+    """
     n = len(Z)
     if speed(Z).mean() <= 0:
         return np.empty(0, dtype=np.int64)
     at_bends = bends(Z, fps, bend)
-    walls, second = np.ones(n), np.ones(n)
-    walls[at_bends], second[at_bends] = -1.0, turn
+    walls, second = np.full(n, threshold), np.full(n, threshold)
+    walls[at_bends], second[at_bends] = -1.0, min(turn, threshold)
     for a, b in holds(Z, fps, rest):
         # a hold merges with whatever it touches (its edge rows included) ...
         walls[a : b + 2] = second[a : b + 2] = 2.0

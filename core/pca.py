@@ -36,5 +36,5 @@ def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     # the tolerance keeps exact shares (e.g. 0.8 of two equal components) from
     # being missed through rounding
     k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
-    # as components x frames, then transposed: BLAS's fastest layout for this product
-    return Reduction((Vt[:k] @ centred.T).T, k, float(share[k - 1]))
+    # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC
+    return Reduction(np.ascontiguousarray((Vt[:k] @ centred.T).T), k, float(share[k - 1]))

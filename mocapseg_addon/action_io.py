@@ -15,6 +15,10 @@ import bpy
 import numpy as np
 
 SLOTTED = bpy.app.version >= (4, 4, 0)
+try:  # Blender 4.5+
+    from bpy_extras.anim_utils import action_get_channelbag_for_slot as channelbag_for_slot
+except ImportError:
+    channelbag_for_slot = None
 
 # enum values as ``foreach_get`` reports them
 BEZIER = 2  # Keyframe.interpolation
@@ -36,7 +40,10 @@ def assigned_fcurves(obj: bpy.types.Object) -> Sequence[bpy.types.FCurve]:
     slot = ad.action_slot
     if slot is None:
         raise ActionError(f"'{obj.name}' uses action '{action.name}' but no action slot is assigned")
-    for layer in action.layers:
+    if channelbag_for_slot is not None:
+        bag = channelbag_for_slot(action, slot)
+        return bag.fcurves if bag is not None else ()
+    for layer in action.layers:  # 4.4 has slots but not yet the helper
         for strip in layer.strips:
             bag = strip.channelbag(slot)
             if bag is not None:
@@ -84,9 +91,11 @@ def sample(fcurve: bpy.types.FCurve, frames: np.ndarray) -> np.ndarray:
     """
     keys = fcurve.keyframe_points
     if len(keys) == len(frames) and not fcurve.modifiers and len(frames):
-        co = np.empty(2 * len(keys))
+        # Blender stores key coordinates as float32: a float32 buffer is copied in one go, any other
+        # is converted value by value (about 7x slower); widening afterwards is exact
+        co = np.empty(2 * len(keys), dtype=np.float32)
         keys.foreach_get("co", co)
-        co = co.reshape(-1, 2)
+        co = co.reshape(-1, 2).astype(np.float64)
         if np.array_equal(co[:, 0], frames):
             return co[:, 1].copy()
     evaluate = fcurve.evaluate

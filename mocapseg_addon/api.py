@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import math
 import time
 from collections.abc import Callable, Sequence
 
@@ -21,7 +22,6 @@ import bpy
 from .. import core
 from . import action_io, pose_features
 from .action_io import ActionError
-from .parameters import DEFAULTS, DETECTION_NAMES
 
 __all__ = ["ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "split", "write_markers"]
 
@@ -36,32 +36,34 @@ def scene_fps(scene: bpy.types.Scene) -> float:
 
 def segment(
     obj: bpy.types.Object,
+    settings: core.Settings | None = None,
     *,
-    cutoff_hz: float = DEFAULTS["cutoff_hz"],
-    filter_order: int = DEFAULTS["filter_order"],
-    variance: float = DEFAULTS["variance"],
-    method: str = DEFAULTS["method"],
-    representation: str = DEFAULTS["representation"],
-    bones: str = DEFAULTS["bones"],
-    include_root_location: bool = DEFAULTS["include_root_location"],
-    fps: float = DEFAULTS["fps"],
+    bones: str = "ALL",
+    include_root_location: bool = False,
+    fps: float = 0.0,
     scene: bpy.types.Scene | None = None,
+    **overrides: object,
 ) -> core.Segmentation:
-    """Segment the action of armature ``obj``; boundaries in rows, ``boundary_frames`` in frames.
+    """Segment the action of armature ``obj``; ``boundary_frames`` in scene frames, ``boundaries`` in rows.
 
-    ``fps`` of 0 takes the scene's frame rate.  The parameters mean what
-    they mean in :func:`core.segment` and :mod:`.parameters`.
+    ``settings`` (default :class:`core.Settings`) with any field replaced by a
+    keyword of the same name.  ``bones`` is ``"ALL"`` or ``"SELECTED"``;
+    ``fps`` of 0 takes the scene's frame rate, and a negative or NaN one is an error.
     """
+    try:
+        settings = (settings or core.Settings()).replace(**overrides)
+    except (TypeError, ValueError) as exc:
+        raise ActionError(str(exc)) from None
+    if not math.isfinite(fps) or fps < 0:
+        raise ActionError(f"fps must be 0 (the scene's rate) or a positive number, got {fps}")
     start = time.perf_counter()
     take = pose_features.read(
-        obj, bones=bones, representation=representation, include_root_location=include_root_location
+        obj, bones=bones, representation=settings.representation, include_root_location=include_root_location
     )
     read_s = time.perf_counter() - start
-    rate = fps if fps > 0 else scene_fps(scene or bpy.context.scene)
+    rate = fps or scene_fps(scene or bpy.context.scene)
     try:
-        seg = core.segment(
-            take.features, rate, cutoff_hz=cutoff_hz, filter_order=filter_order, variance=variance, method=method
-        )
+        seg = core.segment(take.features, rate, settings)
     except ValueError as exc:
         raise ActionError(str(exc)) from None
     timings = {"read": read_s, **seg.timings, "total": seg.timings["total"] + read_s}
@@ -87,7 +89,7 @@ def clear_markers(scene: bpy.types.Scene) -> int:
 
 
 def write_markers(
-    scene: bpy.types.Scene, segmentation: core.Segmentation, prefix: str = DEFAULTS["marker_prefix"]
+    scene: bpy.types.Scene, segmentation: core.Segmentation, prefix: str = "prim_"
 ) -> list[bpy.types.TimelineMarker]:
     """Replace this add-on's markers with one per boundary, named ``prefix`` + number."""
     wanted = {f"{prefix}{i:03d}": int(f) for i, f in enumerate(segmentation.boundary_frames.tolist(), start=1)}
@@ -98,7 +100,7 @@ def write_markers(
 
 
 def marker_boundaries(
-    scene: bpy.types.Scene, obj: bpy.types.Object, prefix: str = DEFAULTS["marker_prefix"]
+    scene: bpy.types.Scene, obj: bpy.types.Object, prefix: str = "prim_"
 ) -> list[int]:
     """Frames of the markers named with ``prefix`` strictly inside ``obj``'s action range, sorted.
 
@@ -123,9 +125,9 @@ def split(
     obj: bpy.types.Object,
     boundaries: core.Segmentation | Sequence[int],
     *,
-    name_template: str = DEFAULTS["name_template"],
-    start_at_one: bool = DEFAULTS["start_at_one"],
-    nla: bool = DEFAULTS["nla"],
+    name_template: str = "{action}_prim{index:03d}",
+    start_at_one: bool = False,
+    nla: bool = False,
     progress: Callable[[int, int], None] | None = None,
 ) -> list[bpy.types.Action]:
     """One new action per primitive of ``obj``'s action, cut at ``boundaries`` (frames or a Segmentation).
@@ -169,8 +171,3 @@ def _lay_out_nla(obj: bpy.types.Object, source_name: str, made: list[tuple[bpy.t
         strip = track.strips.new(action.name, int(start), action)
         if slot is not None and hasattr(strip, "action_slot"):
             strip.action_slot = slot
-
-
-def detection_parameters(source: object) -> dict[str, object]:
-    """The detection parameters found as attributes of ``source`` (scene settings or an operator)."""
-    return {name: getattr(source, name) for name in DETECTION_NAMES}

@@ -1,15 +1,11 @@
 """Operators: translate between the user and :mod:`.api`, report, and change nothing on failure."""
 
-from __future__ import annotations
-
 import bpy
 
+from .. import core
 from . import api
 from .action_io import ActionError, frame_range
-from .parameters import DETECTION_NAMES, OUTPUT
-from .properties import detection_operator_properties, output_operator_properties
-
-OUTPUT_NAMES = tuple(p.name for p in OUTPUT)
+from .properties import MARKER_PREFIX, READ_NAMES, DetectionProperties, OutputProperties
 
 
 def problem(context: bpy.types.Context) -> str | None:
@@ -27,7 +23,7 @@ def problem(context: bpy.types.Context) -> str | None:
 
 
 class ArmatureActionMixin:
-    """Poll and parameter handling shared by the operators that read the action."""
+    """Poll and settings shared by the operators that read the action."""
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
@@ -37,72 +33,82 @@ class ArmatureActionMixin:
             return False
         return True
 
-    def take_settings(self, context: bpy.types.Context, names: tuple[str, ...]) -> None:
-        """Fill every parameter the caller did not set from the scene settings (the panel)."""
-        settings = context.scene.mocapseg
-        for name in names:
-            if not self.properties.is_property_set(name):
-                setattr(self, name, getattr(settings, name))
+    def value(self, context: bpy.types.Context, name: str) -> object:
+        """The operator's own value when the caller set it, else the panel's."""
+        source = self if self.properties.is_property_set(name) else context.scene.mocapseg
+        return getattr(source, name)
 
-    def detect(self, context: bpy.types.Context):
-        seg = api.segment(context.active_object, scene=context.scene, **api.detection_parameters(self))
-        summary = (
-            f"{seg.boundaries.size} boundaries, {seg.components} components "
-            f"({seg.explained_variance:.0%} variance), {seg.timings['total']:.2f} s"
-        )
-        context.scene.mocapseg.last_summary = f"{context.active_object.name}: {summary}"
-        return seg, summary
+    def settings(self, context: bpy.types.Context) -> tuple[core.Settings, dict[str, object]]:
+        """The one place an operator's :class:`core.Settings` and reading options are built."""
+        fields = {name: self.value(context, name) for name in core.settings.FIELDS}
+        return core.Settings(**fields), {name: self.value(context, name) for name in READ_NAMES}
+
+    def detect(self, context: bpy.types.Context) -> core.Segmentation:
+        settings, reading = self.settings(context)
+        return api.segment(context.active_object, settings, scene=context.scene, **reading)
 
 
-class MOCAPSEG_OT_detect_boundaries(ArmatureActionMixin, bpy.types.Operator):
+def remember(context: bpy.types.Context, seg: core.Segmentation, actions: int = 0) -> None:
+    """Show a successful run in the panel (a failed one leaves the last result as it was)."""
+    result = context.window_manager.mocapseg_result
+    obj = context.active_object
+    result.armature, result.action, result.method = obj.name, obj.animation_data.action.name, seg.method
+    result.boundaries, result.components = seg.boundaries.size, seg.components
+    result.variance, result.seconds, result.actions = seg.explained_variance, seg.timings["total"], actions
+
+
+def summary(seg: core.Segmentation) -> str:
+    return (
+        f"{seg.boundaries.size} boundaries, {seg.components} components "
+        f"({seg.explained_variance:.0%} variance), {seg.timings['total']:.2f} s"
+    )
+
+
+class MOCAPSEG_OT_detect_boundaries(ArmatureActionMixin, DetectionProperties, bpy.types.Operator):
     """Find motion-primitive boundaries in the active armature's action and mark each with a timeline marker"""
 
     bl_idname = "mocapseg.detect_boundaries"
     bl_label = "Detect Boundaries"
     bl_options = {"REGISTER", "UNDO"}
-    __annotations__ = {
-        **detection_operator_properties(),
-        "marker_prefix": output_operator_properties()["marker_prefix"],
-    }
+
+    marker_prefix: MARKER_PREFIX
 
     def execute(self, context: bpy.types.Context) -> set[str]:
-        self.take_settings(context, (*DETECTION_NAMES, "marker_prefix"))
         try:
-            seg, summary = self.detect(context)
+            seg = self.detect(context)
         except ActionError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        api.write_markers(context.scene, seg, self.marker_prefix)
-        self.report({"INFO"}, summary)
+        api.write_markers(context.scene, seg, self.value(context, "marker_prefix"))
+        remember(context, seg)
+        self.report({"INFO"}, summary(seg))
         return {"FINISHED"}
 
 
-class MOCAPSEG_OT_split_action(ArmatureActionMixin, bpy.types.Operator):
+class MOCAPSEG_OT_split_action(ArmatureActionMixin, DetectionProperties, OutputProperties, bpy.types.Operator):
     """Make one new action per motion primitive, cut at the markers (or at a fresh detection)"""
 
     bl_idname = "mocapseg.split_action"
     bl_label = "Split Into Actions"
     bl_options = {"REGISTER", "UNDO"}
-    __annotations__ = {
-        "cut_at": bpy.props.EnumProperty(
-            name="Cut At",
-            items=[
-                ("MARKERS", "Markers", "Cut at the prefixed markers (detecting first if there are none)"),
-                ("DETECT", "Fresh Detection", "Detect boundaries now and cut there, leaving markers alone"),
-            ],
-            default="MARKERS",
-        ),
-        **detection_operator_properties(),
-        **output_operator_properties(),
-    }
+
+    cut_at: bpy.props.EnumProperty(
+        name="Cut At",
+        items=[
+            ("MARKERS", "Markers", "Cut at the prefixed markers (detecting first if there are none)"),
+            ("DETECT", "Fresh Detection", "Detect boundaries now and cut there, leaving markers alone"),
+        ],
+        default="MARKERS",
+    )
 
     def execute(self, context: bpy.types.Context) -> set[str]:
-        self.take_settings(context, (*DETECTION_NAMES, *OUTPUT_NAMES))
         obj = context.active_object
+        out = {name: self.value(context, name) for name in OutputProperties.__annotations__}
         try:
-            cuts = api.marker_boundaries(context.scene, obj, self.marker_prefix) if self.cut_at == "MARKERS" else []
+            cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
+            seg = None
             if not cuts:
-                seg, _ = self.detect(context)
+                seg = self.detect(context)
                 cuts = seg.boundary_frames.tolist()
             wm = context.window_manager
             wm.progress_begin(0, len(cuts) + 1)
@@ -110,9 +116,9 @@ class MOCAPSEG_OT_split_action(ArmatureActionMixin, bpy.types.Operator):
                 actions = api.split(
                     obj,
                     cuts,
-                    name_template=self.name_template,
-                    start_at_one=self.start_at_one,
-                    nla=self.nla,
+                    name_template=out["name_template"],
+                    start_at_one=out["start_at_one"],
+                    nla=out["nla"],
                     progress=lambda done, _total: wm.progress_update(done),
                 )
             finally:
@@ -120,6 +126,10 @@ class MOCAPSEG_OT_split_action(ArmatureActionMixin, bpy.types.Operator):
         except ActionError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
+        if seg is not None:
+            remember(context, seg, len(actions))
+        elif context.window_manager.mocapseg_result.armature == obj.name:
+            context.window_manager.mocapseg_result.actions = len(actions)
         self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'")
         return {"FINISHED"}
 

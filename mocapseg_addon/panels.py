@@ -4,50 +4,49 @@ from __future__ import annotations
 
 import bpy
 
-from .parameters import DETECTION, OUTPUT
+DETECTION = ("method", "merge_angle", "min_length", "cutoff_hz", "filter_order", "variance", "representation")
+READING = ("bones", "include_root_location", "fps")
+OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
 
 
-def draw(layout: bpy.types.UILayout, context: bpy.types.Context) -> None:
-    settings = context.scene.mocapseg
-    layout.use_property_split = True
-    layout.use_property_decorate = False
-    col = layout.column()
-    for p in DETECTION:
-        col.prop(settings, p.name)
-    layout.separator()
-    col = layout.column()
-    for p in OUTPUT:
-        col.prop(settings, p.name)
-    layout.separator()
-    col = layout.column(align=True)
-    col.operator("mocapseg.detect_boundaries", icon="MARKER_HLT")
-    col.operator("mocapseg.split_action", icon="ACTION")
-    col.operator("mocapseg.clear_markers", icon="X")
-    if settings.last_summary:
-        box = layout.box()
-        box.label(text="Last result", icon="INFO")
-        for part in settings.last_summary.split(", "):
-            box.label(text=part)
+class MocapsegPanel:
+    """One panel, drawn the same in both editors: detection, output, the buttons and the last result."""
 
-
-class MOCAPSEG_PT_view3d(bpy.types.Panel):
     bl_label = "Motion Primitives"
+    bl_region_type = "UI"
+    bl_category = "MoCap Seg"
+
+    def draw(self, context: bpy.types.Context) -> None:
+        settings = context.scene.mocapseg
+        layout = self.layout
+        layout.use_property_split = True
+        layout.use_property_decorate = False
+        for idname, title, names in (("detection", "Detection", DETECTION + READING), ("output", "Output", OUTPUT)):
+            header, body = layout.panel(f"mocapseg_{idname}_{self.bl_space_type.lower()}")
+            header.label(text=title)
+            if body:
+                for name in names:
+                    body.prop(settings, name)
+        col = layout.column(align=True)
+        col.operator("mocapseg.detect_boundaries", icon="MARKER_HLT")
+        col.operator("mocapseg.split_action", icon="ACTION")
+        col.operator("mocapseg.clear_markers", icon="X")
+        result = context.window_manager.mocapseg_result
+        if result.armature:
+            box = layout.box()
+            box.label(text=f"{result.armature}: {result.action}", icon="INFO")
+            box.label(text=f"{result.boundaries} boundaries ({result.method}), {result.seconds:.2f} s")
+            box.label(text=f"{result.components} components, {result.variance:.0%} variance")
+            if result.actions:
+                box.label(text=f"{result.actions} primitive actions made")
+
+
+class MOCAPSEG_PT_view3d(MocapsegPanel, bpy.types.Panel):
     bl_space_type = "VIEW_3D"
-    bl_region_type = "UI"
-    bl_category = "MoCap Seg"
-
-    def draw(self, context: bpy.types.Context) -> None:
-        draw(self.layout, context)
 
 
-class MOCAPSEG_PT_dopesheet(bpy.types.Panel):
-    bl_label = "Motion Primitives"
+class MOCAPSEG_PT_dopesheet(MocapsegPanel, bpy.types.Panel):
     bl_space_type = "DOPESHEET_EDITOR"
-    bl_region_type = "UI"
-    bl_category = "MoCap Seg"
-
-    def draw(self, context: bpy.types.Context) -> None:
-        draw(self.layout, context)
 
 
 classes = (MOCAPSEG_PT_view3d, MOCAPSEG_PT_dopesheet)

@@ -1,61 +1,130 @@
-"""Scene settings behind the panel, built from :mod:`.parameters`."""
+"""The panel's settings and the operators' properties, declared once from :class:`core.Settings`.
 
-from __future__ import annotations
+Each segmentation property takes its default, range and description from
+the ``Settings`` field of the same name, so the panel, the operators and the
+engine cannot drift apart.  The reading options (bones, root location, fps)
+and the output options belong to the Blender layer and are declared here.
+"""
 
 import bpy
 
-from .parameters import ALL, DETECTION, OUTPUT, Parameter
+from ..core import settings as core_settings
+
+#: how the panel shows each choice of the enum fields
+LABELS = {
+    "method": {"hcc": "HCC (paper)", "hcc+": "HCC+", "velocity": "Velocity", "curvature": "Curvature"},
+    "representation": {"quaternion": "Quaternions", "euler": "Euler Angles"},
+}
 
 
-def bpy_property(p: Parameter):
-    """The bpy property for one parameter (enum, bool, int, float or string by its default)."""
-    if p.choices:
-        items = [(c, label, "") for c, label in zip(p.choices, p.labels or p.choices, strict=True)]
-        return bpy.props.EnumProperty(name=p.label, description=p.help, items=items, default=p.default)
-    if isinstance(p.default, bool):
-        return bpy.props.BoolProperty(name=p.label, description=p.help, default=p.default)
-    if isinstance(p.default, int):
-        return bpy.props.IntProperty(
-            name=p.label, description=p.help, default=p.default, min=int(p.minimum), max=int(p.maximum)
-        )
-    if isinstance(p.default, float):
-        return bpy.props.FloatProperty(
-            name=p.label, description=p.help, default=p.default, min=p.minimum, max=p.maximum, precision=2
-        )
-    return bpy.props.StringProperty(name=p.label, description=p.help, default=p.default)
+def _common(name: str) -> dict:
+    d = core_settings.describe(name)
+    return {"name": d["label"], "description": d["help"], "default": d["default"]}
 
 
-def annotations(parameters: tuple[Parameter, ...]) -> dict[str, object]:
-    return {p.name: bpy_property(p) for p in parameters}
+def _enum(name: str):
+    items = [(c, LABELS[name][c], "") for c in core_settings.describe(name)["choices"]]
+    return bpy.props.EnumProperty(items=items, **_common(name))
 
 
-class MocapsegSettings(bpy.types.PropertyGroup):
-    """The panel's parameters and a summary of the last detection."""
-
-    __annotations__ = {
-        **annotations(ALL),
-        "last_summary": bpy.props.StringProperty(name="Last Result", default=""),
-    }
+def _float(name: str, **extra):
+    d = core_settings.describe(name)
+    return bpy.props.FloatProperty(min=d["low"], max=d["high"], precision=2, **_common(name), **extra)
 
 
-def detection_operator_properties() -> dict[str, object]:
-    return annotations(DETECTION)
+def _int(name: str):
+    d = core_settings.describe(name)
+    return bpy.props.IntProperty(min=int(d["low"]), max=int(d["high"]), **_common(name))
 
 
-def output_operator_properties() -> dict[str, object]:
-    return annotations(OUTPUT)
+class DetectionProperties:
+    """Everything that decides where the cuts fall (mixed into the settings group and the operators)."""
+
+    method: _enum("method")
+    cutoff_hz: _float("cutoff_hz")
+    filter_order: _int("filter_order")
+    variance: _float("variance")
+    merge_angle: _float("merge_angle")
+    min_length: _float("min_length")
+    representation: _enum("representation")
+    bones: bpy.props.EnumProperty(
+        name="Bones",
+        description="Read every animated bone, or only the selected pose bones",
+        items=[("ALL", "All", ""), ("SELECTED", "Selected", "")],
+        default="ALL",
+    )
+    include_root_location: bpy.props.BoolProperty(
+        name="Root Location", description="Add the root bone's location curves to the features", default=False
+    )
+    fps: bpy.props.FloatProperty(
+        name="FPS Override",
+        description="Frame rate of the take; 0 uses the scene's (render fps / fps base)",
+        default=0.0,
+        min=0.0,
+        max=10000.0,
+    )
 
 
-classes = (MocapsegSettings,)
+MARKER_PREFIX = bpy.props.StringProperty(
+    name="Marker Prefix", description="Markers are named with this prefix and a number", default="prim_"
+)
+
+
+class OutputProperties:
+    """How markers and primitive actions are named and laid out."""
+
+    marker_prefix: MARKER_PREFIX
+    name_template: bpy.props.StringProperty(
+        name="Action Names",
+        description="Name of each primitive action; fields: {action}, {index} (from 1), {start}, {end}",
+        default="{action}_prim{index:03d}",
+    )
+    start_at_one: bpy.props.BoolProperty(
+        name="Start at Frame 1",
+        description="Move every primitive to start at frame 1 instead of keeping its frames",
+        default=False,
+    )
+    nla: bpy.props.BoolProperty(
+        name="NLA Strips",
+        description="Also lay the primitives out as strips on a new NLA track (separate clips for glTF / FBX export)",
+        default=False,
+    )
+
+
+DETECTION_NAMES = tuple(DetectionProperties.__annotations__)
+OUTPUT_NAMES = tuple(OutputProperties.__annotations__)
+READ_NAMES = ("bones", "include_root_location", "fps")
+
+
+class MocapsegSettings(DetectionProperties, OutputProperties, bpy.types.PropertyGroup):
+    """The panel's settings, saved with the scene."""
+
+
+class MocapsegResult(bpy.types.PropertyGroup):
+    """What the last Detect or Split found: transient UI state on the window manager, never saved."""
+
+    armature: bpy.props.StringProperty(name="Armature")
+    action: bpy.props.StringProperty(name="Action")
+    method: bpy.props.StringProperty(name="Method")
+    boundaries: bpy.props.IntProperty(name="Boundaries")
+    components: bpy.props.IntProperty(name="Components")
+    variance: bpy.props.FloatProperty(name="Variance", subtype="FACTOR")
+    seconds: bpy.props.FloatProperty(name="Seconds")
+    actions: bpy.props.IntProperty(name="Actions Made")
+
+
+classes = (MocapsegSettings, MocapsegResult)
 
 
 def register() -> None:
     for cls in classes:
         bpy.utils.register_class(cls)
     bpy.types.Scene.mocapseg = bpy.props.PointerProperty(type=MocapsegSettings)
+    bpy.types.WindowManager.mocapseg_result = bpy.props.PointerProperty(type=MocapsegResult)
 
 
 def unregister() -> None:
+    del bpy.types.WindowManager.mocapseg_result
     del bpy.types.Scene.mocapseg
     for cls in reversed(classes):
         bpy.utils.unregister_class(cls)

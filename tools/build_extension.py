@@ -6,14 +6,17 @@ extension CLI through ``bl_pkg``)::
     python tools/build_extension.py                       # every platform -> dist/
     python tools/build_extension.py --platform linux-x64  # one platform only
 
-With ``--platform`` the build runs on a staged copy whose manifest lists only
-that platform and its wheels, so a test or CI build downloads two wheels
-instead of ten; the zip is the same one the full build makes for it.
+The build runs on a staged copy holding only the files the manifest's
+``[build] paths`` name, so each zip holds those, the manifest and its
+platform's wheels, nothing else.  With ``--platform`` the staged manifest
+lists only that platform and its wheels, so a test or CI build downloads two
+wheels instead of ten; the zip is the same one the full build makes for it.
 """
 
 from __future__ import annotations
 
 import argparse
+import importlib
 import re
 import shutil
 import subprocess
@@ -24,15 +27,6 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 MANIFEST = ROOT / "blender_manifest.toml"
-SOURCES = (
-    "__init__.py",
-    "blender_manifest.toml",
-    "LICENSE",
-    "README.md",
-    "core",
-    "mocapseg_addon",
-    "mocapseg_batch.py",
-)
 
 
 def platform_of(wheel: str) -> str:
@@ -80,13 +74,10 @@ def download(wheel: str) -> None:
 
 
 def stage(platforms: list[str], wheels: list[str], into: Path) -> Path:
-    """A copy of the sources whose manifest lists only ``platforms`` and their wheels."""
-    for name in SOURCES:
-        src = ROOT / name
-        if src.is_dir():
-            shutil.copytree(src, into / name, ignore=shutil.ignore_patterns("__pycache__"))
-        elif src.exists():
-            shutil.copy2(src, into / name)
+    """A copy of the shipped files whose manifest lists only ``platforms`` and their wheels."""
+    for name in tomllib.loads(MANIFEST.read_text())["build"]["paths"]:
+        (into / name).parent.mkdir(parents=True, exist_ok=True)
+        shutil.copy2(ROOT / name, into / name)
     for wheel in wheels:
         (into / wheel).parent.mkdir(parents=True, exist_ok=True)
         shutil.copy2(ROOT / wheel, into / wheel)
@@ -97,13 +88,17 @@ def stage(platforms: list[str], wheels: list[str], into: Path) -> Path:
     text = re.sub(
         r"^wheels = \[.*?\]", "wheels = [\n" + "".join(f'  "{w}",\n' for w in wheels) + "]", text, flags=re.M | re.S
     )
+    # the staged folder holds only the shipped files, so Blender's default exclusions suffice; and
+    # ``[build] paths`` with wheels trips ``--split-platforms`` (it takes the first paths for the wheels)
+    text = text[: text.index("[build]")]
     (into / MANIFEST.name).write_text(text)
     return into
 
 
 def blender_cli(args: list[str]) -> None:
-    import bl_pkg
-    import bpy  # noqa: F401  (loads Blender, which provides bl_pkg)
+    import bpy  # noqa: F401  (loads Blender, which puts bl_pkg on the path: it must come first)
+
+    bl_pkg = importlib.import_module("bl_pkg")
 
     if bl_pkg.cli_extension(args) != 0:
         raise SystemExit(f"blender extension {args[0]} failed")
@@ -120,7 +115,7 @@ def build(platforms: list[str] | None, out: Path) -> list[Path]:
         download(wheel)
     out.mkdir(parents=True, exist_ok=True)
     with tempfile.TemporaryDirectory() as tmp:
-        source = stage(wanted, wheels, Path(tmp)) if platforms else ROOT
+        source = stage(wanted, wheels, Path(tmp))
         before = set(out.glob("*.zip"))
         blender_cli(["build", "--source-dir", str(source), "--output-dir", str(out), "--split-platforms"])
     zips = sorted(set(out.glob("*.zip")) - before) or sorted(out.glob("*.zip"))

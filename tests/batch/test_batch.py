@@ -75,21 +75,18 @@ def test_bad_files_are_reported_by_name_and_fail_the_run(first_run) -> None:
 
 
 def test_boundaries_equal_a_direct_core_segment(first_run) -> None:
-    import importlib
-
     import bpy
 
-    import mocapseg_batch
+    from mocapseg import core
+    from mocapseg.mocapseg_addon import pose_features
 
-    mocapseg = mocapseg_batch.load_package()
-    pose_features = importlib.import_module("mocapseg.mocapseg_addon.pose_features")
     _, out = first_run
     for name in ("131_03", "10_01"):
         bpy.ops.wm.read_homefile(use_empty=True)
         bpy.ops.import_anim.bvh(filepath=str(DATA / f"{name}.bvh"), update_scene_fps=True)
         take = pose_features.read(bpy.context.view_layer.objects.active)
         scene = bpy.context.scene
-        seg = mocapseg.core.segment(take.features, scene.render.fps / scene.render.fps_base)
+        seg = core.segment(take.features, scene.render.fps / scene.render.fps_base)
         data = json.loads((out / f"{name}.json").read_text())
         np.testing.assert_array_equal(data["boundaries"]["frames"], seg.boundaries + take.first_frame)
         np.testing.assert_allclose(data["boundaries"]["seconds"], seg.boundaries / seg.fps)
@@ -146,11 +143,22 @@ def test_blender_style_invocation_with_split_and_options(tmp_path) -> None:
     assert len(data["actions"]) == len(data["boundaries"]["frames"]) + 1
 
 
-def test_help_lists_the_panel_parameters() -> None:
+def test_options_are_the_settings_fields_with_their_defaults() -> None:
+    from mocapseg import core
+
     proc = run_module("--help")
     assert proc.returncode == 0
-    for flag in ("--cutoff-hz", "--filter-order", "--variance", "--method", "--representation", "--jobs", "--force"):
-        assert flag in proc.stdout
+    help_text = " ".join(proc.stdout.split())
+    for name in core.settings.FIELDS:
+        flag = "--" + name.replace("_", "-")
+        assert flag in help_text
+        assert f"(default: {core.settings.describe(name)['default']})" in help_text
+
+
+def test_bad_settings_are_one_error_before_any_work(tmp_path) -> None:
+    proc = run_module("--out", str(tmp_path / "o"), "--merge-angle", "200", str(DATA / "13_32.bvh"))
+    assert proc.returncode == 2 and "merge_angle must lie between 0 and 180" in proc.stderr
+    assert not (tmp_path / "o").exists()
 
 
 def test_nothing_to_do_is_an_error(tmp_path) -> None:

@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import importlib
 import os
+import shutil
+import subprocess
 import sys
 import tempfile
 from pathlib import Path
@@ -19,18 +21,31 @@ import bpy  # noqa: E402
 import pytest  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "tools"))
 
-import build_extension  # noqa: E402
+
+def pytest_sessionfinish(session, exitstatus) -> None:
+    """The scratch user folder holds the installed extension and its scipy (hundreds of MB): never leave it."""
+    shutil.rmtree(USER_RESOURCES, ignore_errors=True)
 
 
 @pytest.fixture(scope="session")
-def ext():
+def extension_zip() -> Path:
+    """The zip built the way the README builds one platform's, in a subprocess of this venv's Python."""
+    out = USER_RESOURCES / "dist"
+    command = [sys.executable, "tools/build_extension.py", "--platform", "linux-x64", "--out", str(out)]
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True)
+    assert proc.returncode == 0, proc.stdout[-2000:] + proc.stderr[-2000:]
+    zips = sorted(out.glob("*.zip"))
+    assert [z.name for z in zips] == ["mocapseg-0.1.0-linux_x64.zip"]
+    assert proc.stdout.splitlines()[-1] == str(zips[0])
+    return zips[0]
+
+
+@pytest.fixture(scope="session")
+def ext(extension_zip: Path):
     """The installed extension package (``bl_ext.user_default.mocapseg``)."""
-    zips = build_extension.build(["linux-x64"], USER_RESOURCES / "dist")
-    assert len(zips) == 1 and zips[0].name.endswith("linux_x64.zip")
     result = bpy.ops.extensions.package_install_files(
-        filepath=str(zips[0]), repo="user_default", enable_on_install=True
+        filepath=str(extension_zip), repo="user_default", enable_on_install=True
     )
     assert result == {"FINISHED"}
     module = importlib.import_module("bl_ext.user_default.mocapseg")

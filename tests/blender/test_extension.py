@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from blender_helpers import fcurves, import_bvh, key_snapshot, markers
-from conftest import USER_RESOURCES
+from conftest import ROOT, USER_RESOURCES
 
 PATHS = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
 
@@ -55,15 +55,36 @@ def test_installed_from_the_zip_with_scipy_from_the_bundled_wheel(ext) -> None:
     assert spec_origin.is_relative_to(USER_RESOURCES / "extensions" / ".local")
 
 
-def test_registered_operators_panels_and_settings(ext) -> None:
-    for op in ("detect_boundaries", "split_action", "clear_markers"):
-        assert hasattr(bpy.ops.mocapseg, op)
-    props = bpy.ops.mocapseg.detect_boundaries.get_rna_type().properties
-    assert {"cutoff_hz", "filter_order", "variance", "method", "representation", "bones", "fps"} <= set(props.keys())
-    assert props["cutoff_hz"].default == 3.0 and props["method"].default == "hcc"
-    assert bpy.types.MOCAPSEG_PT_view3d.bl_category == "MoCap Seg"
-    assert bpy.types.MOCAPSEG_PT_dopesheet.bl_space_type == "DOPESHEET_EDITOR"
-    assert set(ext.core.METHODS) <= {i.identifier for i in props["method"].enum_items}
+def test_the_zip_holds_the_shipped_files_and_nothing_else(extension_zip) -> None:
+    import tomllib
+    import zipfile
+
+    manifest = tomllib.loads((ROOT / "blender_manifest.toml").read_text())
+    wheels = [w.removeprefix("./") for w in manifest["wheels"] if "manylinux" in w]
+    names = set(zipfile.ZipFile(extension_zip).namelist())
+    assert names == {"blender_manifest.toml", *manifest["build"]["paths"], *wheels}
+    assert not any(n.startswith(("dev/", "tests/", "bench/", "tools/")) or "oracle" in n for n in names)
+
+
+def test_properties_are_the_settings_fields(ext) -> None:
+    """The panel's settings and both operators' properties carry each Settings field's default, range and help."""
+    groups = [
+        bpy.context.scene.mocapseg.bl_rna.properties,
+        bpy.ops.mocapseg.detect_boundaries.get_rna_type().properties,
+        bpy.ops.mocapseg.split_action.get_rna_type().properties,
+    ]
+    for name in ext.core.settings.FIELDS:
+        want = ext.core.settings.describe(name)
+        for props in groups:
+            prop = props[name]
+            assert (prop.name, prop.description) == (want["label"], want["help"])
+            if want["choices"]:
+                assert [i.identifier for i in prop.enum_items] == list(want["choices"])
+                assert prop.default == want["default"]
+            else:
+                assert prop.default == pytest.approx(want["default"])
+                assert (prop.hard_min, prop.hard_max) == pytest.approx((want["low"], want["high"]))
+    assert bpy.types.MOCAPSEG_PT_view3d.bl_category == bpy.types.MOCAPSEG_PT_dopesheet.bl_category == "MoCap Seg"
 
 
 @pytest.mark.parametrize("order", ["XYZ", "XZY", "YXZ", "YZX", "ZXY", "ZYX"])
@@ -100,7 +121,8 @@ def test_markers_are_core_segment_of_the_same_features(ext, fresh, name: str, op
     assert len(got) > 0
     np.testing.assert_array_equal(got, expected)
     assert [m.name for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)][:2] == ["prim_001", "prim_002"]
-    assert "boundaries" in fresh.mocapseg.last_summary
+    result = bpy.context.window_manager.mocapseg_result
+    assert (result.armature, result.boundaries) == (obj.name, len(got))
 
 
 def test_orders_in_the_files_reach_blender(fresh) -> None:
@@ -311,3 +333,31 @@ def test_clear_without_markers_is_greyed_out(fresh) -> None:
     with pytest.raises(RuntimeError, match="no mocapseg markers"):
         bpy.ops.mocapseg.clear_markers()
     assert markers(fresh) == [("keep", 3)]
+
+
+def test_granularity_and_minimum_length_reach_the_markers(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    features, first = reference_features(ext, obj)
+    seg = ext.core.segment(features, scene_fps(fresh), merge_angle=60.0, min_length=0.25)
+    assert bpy.ops.mocapseg.detect_boundaries(merge_angle=60.0, min_length=0.25) == {"FINISHED"}
+    assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
+    assert np.diff(seg.boundaries).min() >= 0.25 * scene_fps(fresh)
+
+
+@pytest.mark.parametrize("fps", [-120.0, math.nan])
+def test_negative_or_nan_fps_is_an_error(ext, fresh, fps: float) -> None:
+    obj = import_bvh("12_01.bvh")
+    with pytest.raises(ext.mocapseg_addon.api.ActionError, match="fps must be 0"):
+        ext.mocapseg_addon.api.segment(obj, fps=fps)
+    assert ext.mocapseg_addon.api.segment(obj, fps=0).fps == scene_fps(fresh)
+
+
+def test_a_failed_split_leaves_the_last_result_as_it_was(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    bpy.ops.mocapseg.detect_boundaries()
+    result = bpy.context.window_manager.mocapseg_result
+    before = (result.armature, result.boundaries, result.seconds)
+    with pytest.raises(RuntimeError, match="template"):
+        bpy.ops.mocapseg.split_action(cut_at="DETECT", name_template="{shot}", cutoff_hz=2.0)
+    assert (result.armature, result.boundaries, result.seconds) == before
+    assert obj.animation_data.action.name == "12_01"

@@ -9,8 +9,10 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-import core
-from core import hcc, hccplus, lowpass
+from mocapseg import core
+from mocapseg.core import features, hcc, hccplus, lowpass
+from mocapseg.dev import bvh, oracle
+from testdata import DATA
 
 FPS = 60.0
 
@@ -37,7 +39,7 @@ def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0) -> tuple[np.ndar
     parts.append(np.repeat(points[-1:], pad, axis=0))
     Z = np.concatenate(parts)
     Z += np.random.default_rng(seed).normal(scale=noise, size=Z.shape)
-    return lowpass.lowpass(Z, FPS), truth[:-1]
+    return lowpass.lowpass(Z, FPS, 3.0, 5), truth[:-1]
 
 
 def test_a_hold_is_cut_once_where_hcc_cuts_it_to_pieces() -> None:
@@ -68,16 +70,29 @@ def test_straight_motion_and_rest_give_nothing() -> None:
 @settings(max_examples=60, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1), n=st.integers(3, 400), k=st.integers(1, 4))
 def test_boundaries_are_sorted_unique_and_in_range(seed: int, n: int, k: int) -> None:
-    Z = lowpass.lowpass(np.cumsum(np.random.default_rng(seed).normal(size=(n, k)), axis=0), FPS)
+    Z = lowpass.lowpass(np.cumsum(np.random.default_rng(seed).normal(size=(n, k)), axis=0), FPS, 3.0, 5)
     b = hccplus.boundaries(Z, FPS)
     assert np.all(np.diff(b) > 0)
     assert b.size == 0 or (b[0] >= 1 and b[-1] <= n - 2)
 
 
 def test_is_a_method_of_segment() -> None:
-    assert "hcc+" in core.METHODS
     Z, _truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (0, 1, 0.2)], hold=30, noise=1e-3)
     seg = core.segment(Z, FPS, method="hcc+")
     assert seg.method == "hcc+" and "hcc+" in seg.timings
     with pytest.raises(ValueError, match="unknown method"):
         core.segment(Z, FPS, method="hcc++")
+
+
+@pytest.mark.parametrize("name", ["131_03", "131_02"])
+def test_equals_its_rules_written_out_over_the_literal_hcc_on_long_takes(name: str) -> None:
+    take = bvh.read(DATA / f"{name}.bvh")
+    seg = core.segment(features.stack(take.bones()), take.fps, method="hcc+")
+    Z = seg.trajectory
+    assert len(Z) > 1000
+    np.testing.assert_array_equal(seg.boundaries, oracle.hccplus_boundaries(Z, take.fps))
+    for threshold in (0.5, 1.5):
+        np.testing.assert_array_equal(
+            hccplus.boundaries(Z, take.fps, threshold=threshold),
+            oracle.hccplus_boundaries(Z, take.fps, threshold=threshold),
+        )

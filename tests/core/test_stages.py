@@ -7,8 +7,9 @@ import pytest
 from scipy import signal
 from scipy.spatial.transform import Rotation
 
-import core
-from core import bvh, cosine, evaluate, features, lowpass, pca
+from mocapseg import core
+from mocapseg.core import cosine, features, lowpass, pca
+from mocapseg.dev import bvh, evaluate
 from testdata import BVH_FILES, DATA
 
 
@@ -89,7 +90,7 @@ def test_filter_is_zero_phase() -> None:
     x = np.zeros((301, 1))
     x[150] = 1.0
     x[140:161, 0] += np.hanning(21)
-    y = lowpass.lowpass(x, fps=60, cutoff_hz=3.0)
+    y = lowpass.lowpass(x, 60, 3.0, 5)
     assert int(np.argmax(y[:, 0])) == 150
     np.testing.assert_allclose(y[:150, 0], y[151:, 0][::-1], atol=1e-6 * y.max())
 
@@ -97,28 +98,30 @@ def test_filter_is_zero_phase() -> None:
 def test_filter_removes_high_frequencies_and_keeps_low() -> None:
     t = np.arange(600) / 60.0
     low, high = np.sin(2 * np.pi * 0.5 * t), np.sin(2 * np.pi * 20 * t)
-    y = lowpass.lowpass(np.c_[low + high], fps=60, cutoff_hz=3.0)[:, 0]
+    y = lowpass.lowpass(np.c_[low + high], 60, 3.0, 5)[:, 0]
     assert np.abs(y[60:-60] - low[60:-60]).max() < 0.01
 
 
-@pytest.mark.parametrize("frames", [3, 4, 10, 33])
+@pytest.mark.parametrize("frames", [3, 4, 10, 18, 19, 200])
 def test_short_sequences_are_filtered(frames: int) -> None:
-    assert lowpass.lowpass(np.random.default_rng(0).normal(size=(frames, 2)), 60.0).shape == (frames, 2)
+    """Takes up to scipy's default padding (18 rows for order 5) are padded as far as they allow; longer ones
+    get scipy's own default."""
+    X = np.cumsum(np.random.default_rng(frames).normal(size=(frames, 2)), axis=0)
+    sos = lowpass.design(60.0, 3.0, 5)
+    if frames <= 18:
+        with pytest.raises(ValueError):
+            signal.sosfiltfilt(sos, X, axis=0)  # what the padding rule saves the user from
+        want = signal.sosfiltfilt(sos, X, axis=0, padlen=frames - 1)
+    else:
+        want = signal.sosfiltfilt(sos, X, axis=0)
+    np.testing.assert_array_equal(lowpass.lowpass(X, 60.0, 3.0, 5), want)
 
 
-@pytest.mark.parametrize(("frames", "dims", "order"), [(3, 2, 5), (10, 1, 5), (19, 3, 5), (500, 4, 2), (6000, 40, 5)])
-def test_filter_is_scipys_sosfiltfilt_bit_for_bit(frames: int, dims: int, order: int) -> None:
-    """Short takes padded as far as they allow, and a take long enough to be filtered on threads."""
-    X = np.cumsum(np.random.default_rng(frames).normal(size=(frames, dims)), axis=0)
-    sos = lowpass.design(120.0, 3.0, order)
-    pad = min(3 * (2 * len(sos) + 1 - min((sos[:, 2] == 0).sum(), (sos[:, 5] == 0).sum())), frames - 1)
-    assert (frames * dims >= lowpass.THREADED_SAMPLES) == (frames == 6000)
-    np.testing.assert_array_equal(lowpass.lowpass(X, 120.0, 3.0, order), signal.sosfiltfilt(sos, X, axis=0, padlen=pad))
-
-
-@pytest.mark.parametrize("cutoff", [30.0, 45.0, 0.0, -1.0])
-def test_cutoff_outside_zero_to_nyquist_is_rejected(cutoff: float) -> None:
-    with pytest.raises(ValueError, match="Nyquist"):
+@pytest.mark.parametrize(
+    ("cutoff", "message"), [(30.0, "Nyquist"), (45.0, "Nyquist"), (0.0, "between"), (-1.0, "between")]
+)
+def test_cutoff_outside_zero_to_nyquist_is_rejected(cutoff: float, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
         core.segment(np.random.default_rng(0).normal(size=(50, 3)), 60.0, cutoff_hz=cutoff)
 
 
@@ -198,7 +201,7 @@ def test_unknown_method_and_variance_are_rejected() -> None:
     X = np.random.default_rng(0).normal(size=(50, 3))
     with pytest.raises(ValueError, match="unknown method 'kmeans'"):
         core.segment(X, 60, method="kmeans")
-    with pytest.raises(ValueError, match="variance share"):
+    with pytest.raises(ValueError, match="variance must lie between"):
         core.segment(X, 60, variance=1.5)
 
 

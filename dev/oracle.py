@@ -1,4 +1,4 @@
-"""The paper's HCC pseudo-code transcribed literally: the oracle for :mod:`.hcc`.
+"""The paper's HCC pseudo-code transcribed literally: the oracle for :mod:`core.hcc`.
 
 Each pass recomputes the distance of every adjacent pair of clusters,
 takes the argmin (lowest position on ties), merges while it is <= 1, and
@@ -10,16 +10,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from .checks import as_trajectory
-from .cosine import distance
+from ..core.checks import as_trajectory
+from ..core.cosine import distance
 
 
 def slope(Z: np.ndarray, first: int, last: int) -> np.ndarray:
     """Least-squares slope of rows ``first..last`` against the row index."""
     block = Z[first : last + 1]
     t = np.arange(first, last + 1, dtype=np.float64)
-    t -= t.mean()
-    return t @ (block - block.mean(axis=0)) / (t @ t)
+    t -= t.mean()  # centred time sums to zero, so the rows need no centring
+    return t @ block / (t @ t)
 
 
 def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None) -> np.ndarray:
@@ -42,3 +42,28 @@ def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.nda
         del spans[i + 1], vectors[i + 1]
         vectors[i] = slope(Z, *spans[i])
     return np.array([b for _, b in spans[:-1]], dtype=np.int64)
+
+
+def hccplus_boundaries(
+    Z: np.ndarray, fps: float, *, rest: float = 0.12, bend: float = 2.0, turn: float = 0.3, threshold: float = 1.0
+) -> np.ndarray:
+    """HCC+'s rules (``core.hccplus``) written out pass by pass over the literal HCC above.
+
+    The bends and holds are ``core.hccplus``'s own; what this checks is the
+    clustering around them.
+    """
+    from ..core import hccplus
+
+    n = len(Z)
+    if np.linalg.norm(np.gradient(Z, axis=0), axis=1).mean() <= 0:
+        return np.empty(0, dtype=np.int64)
+    first, second = np.full(n, threshold), np.full(n, threshold)
+    for row in hccplus.bends(Z, fps, bend).tolist():
+        first[row] = -1.0  # a wall in the first pass
+        second[row] = min(turn, threshold)  # the turn rule in the second
+    for a, b in hccplus.holds(Z, fps, rest):
+        first[a : b + 2] = second[a : b + 2] = 2.0  # a hold merges with whatever it touches
+        if a > 0 and b < n - 1:
+            first[(a + b) // 2] = second[(a + b) // 2] = -1.0  # and is cut once in its middle
+    walls = boundaries(Z, first)
+    return boundaries(Z, second, start=[0, *walls.tolist()])

@@ -6,12 +6,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import Segmentation, cosine, hcc_naive
+from ..core import Segmentation, cosine, hcc
 
 
 def segment_distances(Z: np.ndarray, segments: list[tuple[int, int]]) -> np.ndarray:
     """Cosine distance between the least-squares directions of neighbouring segments."""
-    slopes = np.array([hcc_naive.slope(Z, a, b) for a, b in segments])
+    slopes = hcc.slopes(Z, [segments[0][0], *(b for _, b in segments)])
     return cosine.adjacent(slopes) if len(slopes) > 1 else np.empty(0)
 
 

@@ -1,0 +1,167 @@
+"""The whole pipeline: filter, reduce, segment (steps 2-5 of the paper), and granularity after the fact."""
+
+from __future__ import annotations
+
+import dataclasses
+import itertools
+import time
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import baselines, hcc, hccplus
+from .checks import as_trajectory, check_fps
+from .cosine import adjacent
+from .lowpass import lowpass
+from .pca import reduce
+from .settings import Settings, angle
+
+
+@dataclass(frozen=True)
+class Segmentation:
+    """Boundaries of one take, how strong each is, and what it took to find them.
+
+    ``boundaries`` and ``segments`` are 0-based rows of the features;
+    ``boundary_frames`` and ``segment_frames`` the same in the caller's frame
+    numbers (``first_frame`` + row).
+    """
+
+    boundaries: np.ndarray
+    #: per boundary, in degrees: for HCC the merge angle above which it disappears; for the other
+    #: methods the angle between the least-squares directions of the primitives on either side
+    strengths: np.ndarray
+    frames: int
+    fps: float
+    settings: Settings
+    components: int
+    explained_variance: float
+    timings: dict[str, float] = field(default_factory=dict)
+    trajectory: np.ndarray | None = field(default=None, repr=False)
+    #: HCC's level of every row (cosine distance, see :func:`core.hcc.levels`); None for other methods
+    levels: np.ndarray | None = field(default=None, repr=False)
+    first_frame: int = 0
+
+    @property
+    def method(self) -> str:
+        return self.settings.method
+
+    @property
+    def boundary_frames(self) -> np.ndarray:
+        """Boundaries as frame numbers (``first_frame`` + row)."""
+        return self.boundaries + self.first_frame
+
+    @property
+    def segments(self) -> list[tuple[int, int]]:
+        """``(start, end)`` rows (0-based) covering every row; neighbours share their boundary row."""
+        edges = [0, *self.boundaries.tolist(), self.frames - 1]
+        return list(itertools.pairwise(edges))
+
+    @property
+    def segment_frames(self) -> list[tuple[int, int]]:
+        """:attr:`segments` as frame numbers."""
+        return [(a + self.first_frame, b + self.first_frame) for a, b in self.segments]
+
+    def at(self, **changes: Any) -> Segmentation:
+        """The same take at another ``merge_angle`` or ``min_length``, without filtering or PCA again.
+
+        HCC reads its cached levels (no clustering at all); the other methods
+        run again on the cached trajectory.
+        """
+        unknown = set(changes) - {"merge_angle", "min_length"}
+        if unknown:
+            raise ValueError(f"only merge_angle and min_length can change after the fact, not {sorted(unknown)}")
+        settings = self.settings.replace(**changes)
+        start = time.perf_counter()
+        bounds, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
+        timings = {**self.timings, "granularity": time.perf_counter() - start}
+        return dataclasses.replace(self, boundaries=bounds, strengths=strengths, settings=settings, timings=timings)
+
+
+def _method(Z: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
+    if settings.method == "hcc+":
+        return hccplus.boundaries(Z, fps, threshold=settings.threshold)
+    if settings.method == "velocity":
+        return baselines.velocity_boundaries(Z)
+    return baselines.curvature_boundaries(Z, fps)
+
+
+def _cuts(
+    Z: np.ndarray, fps: float, settings: Settings, levels: np.ndarray | None
+) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
+    """Boundaries and strengths at ``settings``' granularity (and HCC's levels, computed when not given)."""
+    if settings.method == "hcc":
+        if levels is None:
+            levels = hcc.levels(Z)
+        rows = np.flatnonzero(levels > settings.threshold)
+        strengths = angle(levels[rows])
+    else:
+        rows = _method(Z, fps, settings)
+        strengths = turns(Z, rows)
+    keep = shortest_first(rows, strengths, len(Z), settings.min_length * fps)
+    return rows[keep], strengths[keep], levels
+
+
+def turns(Z: np.ndarray, rows: np.ndarray) -> np.ndarray:
+    """Degrees between the least-squares directions of the segments meeting at each of ``rows``."""
+    if rows.size == 0:
+        return np.empty(0)
+    return angle(adjacent(hcc.slopes(Z, [0, *rows.tolist(), len(Z) - 1])))
+
+
+def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_frames: float) -> np.ndarray:
+    """Which of ``rows`` stay once no primitive is shorter than ``min_frames`` (as a boolean mask).
+
+    The shortest primitive goes first (the earliest on ties): of its two end
+    boundaries the weaker is removed (the later on ties), and the take's own
+    first and last rows never are.
+    """
+    keep = np.ones(len(rows), dtype=bool)
+    if min_frames <= 0 or rows.size == 0:
+        return keep
+    edges = [0, *rows.tolist(), frames - 1]
+    power = [np.inf, *strengths.tolist(), np.inf]
+    index = [-1, *range(len(rows)), -1]
+    while len(edges) > 2:
+        lengths = np.diff(edges)
+        i = int(np.argmin(lengths))
+        if lengths[i] >= min_frames:
+            break
+        j = i if power[i] < power[i + 1] else i + 1
+        keep[index[j]] = False
+        del edges[j], power[j], index[j]
+    return keep
+
+
+def segment(features: np.ndarray, fps: float, settings: Settings | None = None, **overrides: Any) -> Segmentation:
+    """Segment a take given as feature rows (frames x dims) sampled at ``fps``.
+
+    ``settings`` (default :class:`Settings`) with any field replaced by a
+    keyword of the same name: ``segment(X, 120, method="hcc+")``.
+    """
+    start = time.perf_counter()
+    settings = (settings or Settings()).replace(**overrides) if overrides else settings or Settings()
+    X = as_trajectory(features)
+    fps = check_fps(fps)
+    t0 = time.perf_counter()
+    # channels that never change carry no motion (CMU files hold many): they
+    # would filter to themselves and add no variance, so they are left out
+    moving = np.flatnonzero((X != X[0]).any(axis=0))
+    filtered = lowpass(X[:, moving] if moving.size else X[:, :1], fps, settings.cutoff_hz, settings.filter_order)
+    t1 = time.perf_counter()
+    reduction = reduce(filtered, settings.variance)
+    t2 = time.perf_counter()
+    bounds, strengths, levels = _cuts(reduction.Z, fps, settings, None)
+    t3 = time.perf_counter()
+    return Segmentation(
+        boundaries=bounds,
+        strengths=strengths,
+        frames=X.shape[0],
+        fps=fps,
+        settings=settings,
+        components=reduction.components,
+        explained_variance=reduction.explained,
+        timings={"lowpass": t1 - t0, "pca": t2 - t1, settings.method: t3 - t2, "total": t3 - start},
+        trajectory=reduction.Z,
+        levels=levels,
+    )

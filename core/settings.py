@@ -1,0 +1,104 @@
+"""Every segmentation parameter, written once: name, default, range and a one-line description.
+
+The Blender properties, the batch script's options and :func:`core.segment`
+all read :class:`Settings`, so a name or a default cannot drift between them.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .features import REPRESENTATIONS
+
+#: every accepted ``method`` name
+METHODS: tuple[str, ...] = ("hcc", "hcc+", "velocity", "curvature")
+
+
+def _param(default: Any, label: str, help: str, *, low: float | None = None, high: float | None = None,
+           choices: tuple[str, ...] = ()) -> Any:  # fmt: skip
+    return field(default=default, metadata={"label": label, "help": help, "low": low, "high": high, "choices": choices})
+
+
+@dataclass(frozen=True)
+class Settings:
+    """How a take is segmented.  Construct with keywords; every value is checked."""
+
+    method: str = _param(
+        "hcc",
+        "Method",
+        "hcc: the paper's hierarchical cosine clustering; hcc+: HCC that also cuts at bends and holds; "
+        "velocity and curvature: the paper's baselines",
+        choices=METHODS,
+    )
+    cutoff_hz: float = _param(
+        3.0, "Cutoff (Hz)", "Low-pass cutoff of the zero-phase Butterworth filter (the paper's 0.1 is 3 Hz at 60 fps)",
+        low=0.01, high=1000.0,
+    )  # fmt: skip
+    filter_order: int = _param(5, "Filter Order", "Butterworth order, applied forwards and backwards", low=1, high=12)
+    variance: float = _param(
+        0.8, "Variance Kept", "Keep the fewest principal components whose cumulative variance reaches this share",
+        low=0.05, high=1.0,
+    )  # fmt: skip
+    merge_angle: float = _param(
+        90.0, "Granularity (°)", "HCC merges neighbouring primitives while they turn by at most this angle "
+        "(90 is the paper); smaller gives more cuts. HCC only", low=0.0, high=180.0,
+    )  # fmt: skip
+    min_length: float = _param(
+        0.0, "Minimum Length (s)", "While a primitive is shorter than this, its weaker end boundary is removed",
+        low=0.0, high=60.0,
+    )  # fmt: skip
+    representation: str = _param(
+        "quaternion",
+        "Features",
+        "Rotations as sign-continuous quaternions (robust to Euler wraps and flips) or as raw unwrapped Euler angles",
+        choices=REPRESENTATIONS,
+    )
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            value, meta = getattr(self, f.name), f.metadata
+            if meta["choices"]:
+                if value not in meta["choices"]:
+                    raise ValueError(f"unknown {f.name} {value!r}; expected one of {', '.join(meta['choices'])}")
+                continue
+            kind = int if f.type == "int" else float
+            if isinstance(value, bool) or not isinstance(value, int | float) or (kind is int and value != int(value)):
+                raise ValueError(f"{f.name} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
+            if not math.isfinite(value) or not meta["low"] <= value <= meta["high"]:
+                raise ValueError(f"{f.name} must lie between {meta['low']:g} and {meta['high']:g}, got {value!r}")
+            object.__setattr__(self, f.name, kind(value))
+
+    @property
+    def threshold(self) -> float:
+        """``merge_angle`` as the cosine distance HCC compares with: ``1 - cos(angle)``, exactly 1 at 90."""
+        return threshold(self.merge_angle)
+
+    def replace(self, **changes: Any) -> Settings:
+        return dataclasses.replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def threshold(angle: float) -> float:
+    """``1 - cos(angle)`` for an angle in degrees, written as ``1 - sin(90 - angle)`` so 90 gives exactly 1."""
+    return 1.0 - math.sin(math.radians(90.0 - angle))
+
+
+def angle(distance: float | np.ndarray) -> np.ndarray:
+    """The inverse of :func:`threshold`: degrees from cosine distances (numbers or arrays)."""
+    return 90.0 - np.degrees(np.arcsin(np.clip(1.0 - np.asarray(distance, dtype=float), -1.0, 1.0)))
+
+
+def describe(name: str) -> dict[str, Any]:
+    """Default, label, help text, range and choices of one field, for the Blender and command-line layers."""
+    f = {f.name: f for f in dataclasses.fields(Settings)}[name]
+    return {"default": f.default, **f.metadata}
+
+
+FIELDS: tuple[str, ...] = tuple(f.name for f in dataclasses.fields(Settings))

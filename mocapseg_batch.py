@@ -281,7 +281,8 @@ def work(task: dict, mocapseg) -> int:
                 plot = importlib.import_module(f"{mocapseg.__name__}.dev.plot")
             except ImportError as exc:
                 raise api.ActionError(f"--plots needs the checkout's dev tools and matplotlib ({exc})") from None
-            summary["plot"] = str(plot.draw_take(seg, out / f"{task['name']}.png", title=source.name))
+            png = out / f"{task['name']}.png"
+            summary["plot"] = str(plot.draw_take(seg, png, title=source.name, prefix=output["marker_prefix"]))
         json_path.write_text(json.dumps(summary, indent=2))
     except api.ActionError as exc:
         print(f"mocapseg_batch: {exc}", file=sys.stderr)

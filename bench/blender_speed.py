@@ -6,7 +6,8 @@ A 6250-frame take is written by repeating the motion of CMU 01_01 (31 joints)
 and imported with Blender's BVH importer.  Timed, median of 5 runs:
 read + detect + write markers (``api.segment`` + ``api.write_markers``), the
 read alone with ``foreach_get`` against ``FCurve.evaluate`` per frame, and a
-split into 100 primitive actions (``api.split``).
+split into 100 primitive actions (``api.split``), and the panel's Granularity and
+Minimum Length sliders re-cutting the detection (markers rewritten from the cached levels).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from pathlib import Path
 import bpy
 import numpy as np
 
+from mocapseg import mocapseg_addon
 from mocapseg.mocapseg_addon import action_io, api, pose_features
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -79,6 +81,22 @@ def main() -> None:
     print(f"  of which read (foreach_get): {fast:.3f} s; the same curves with FCurve.evaluate: {slow:.3f} s")
     print("  engine stages: " + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in seg.timings.items()))
     print(f"split into {len(cuts) + 1} actions: {median(split, 3):.3f} s")
+
+    mocapseg_addon.register()  # the panel's settings, whose Granularity and Minimum Length re-cut at once
+    bpy.ops.mocapseg.detect_boundaries()
+    angles = iter([60.0, 120.0] * 50)
+    lengths = iter([0.3, 0.0] * 50)
+
+    def slide_angle():
+        scene.mocapseg.merge_angle = next(angles)
+
+    def slide_length():
+        scene.mocapseg.min_length = next(lengths)
+
+    print(
+        f"slider (markers re-cut from the cached levels): Granularity {median(slide_angle, 21) * 1e3:.1f} ms, "
+        f"Minimum Length {median(slide_length, 21) * 1e3:.1f} ms"
+    )
 
 
 if __name__ == "__main__":

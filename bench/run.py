@@ -4,6 +4,9 @@
 
 Writes bench/results.md, bench/f1.png and bench/time.png, and prints the tables.
 
+- Real human primitive labels (bench/labels.py): nine pick-and-place
+  recordings, every method at its defaults and cross-validated, with the
+  chance level beside it.
 - Semi-synthetic takes with known boundaries (bench/synthetic.py), three
   regimes, evaluation seeds 0-4; every method's free parameter (and HCC+'s)
   was chosen on the separate tuning seeds 100-101.
@@ -18,6 +21,7 @@ import argparse
 import time
 from pathlib import Path
 
+import labels
 import numpy as np
 import ruptures
 import speed
@@ -239,6 +243,7 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="scaling up to 10^5 rows only")
     args = ap.parse_args()
     started = time.perf_counter()
+    real = labels.tables()
     tuning = synthetic_takes(TUNE_SEEDS)
     chosen = tune(tuning)
     evaluation = synthetic_takes(EVAL_SEEDS)
@@ -258,7 +263,17 @@ def main() -> None:
     text = f"""# mocapseg benchmark
 
 Produced by `make bench` (`bench/run.py`) in {time.perf_counter() - started:.0f} s on this machine
-(2 cores). Tolerance: {TOLERANCE_FRAMES_AT_60} frames at 60 fps, one-to-one matching (`core.evaluate.match`).
+(2 cores). Tolerance: {TOLERANCE_FRAMES_AT_60} frames at 60 fps, one-to-one matching (`dev.evaluate.match`).
+
+## Real human primitive labels
+
+`bench/labels.py`: nine pick-and-place recordings of one person with hand-made primitive labels
+(`bench/data/vmci_pick_and_place`, BSD-3-Clause), 60 Hz optical markers turned into rotation-like
+features (back and hand orientations as quaternions, upper-arm and forearm directions in the back's
+frame) and into the arm markers' positions. "held-out fold": the settings in brackets were chosen on
+the other eight recordings, for each recording in turn; the scores are of the recordings left out.
+
+{real}
 
 ## Table 1 analog: semi-synthetic takes with known boundaries
 

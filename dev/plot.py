@@ -1,4 +1,4 @@
-"""A picture of one segmentation: the trajectory, the direction changes and the cuts (matplotlib, dev only)."""
+"""A picture of one segmentation, in the frames and marker names the animator sees (matplotlib, dev only)."""
 
 from __future__ import annotations
 
@@ -6,47 +6,51 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import Segmentation, cosine, hcc
+from ..core import Segmentation, baselines
 
 
-def segment_distances(Z: np.ndarray, segments: list[tuple[int, int]]) -> np.ndarray:
-    """Cosine distance between the least-squares directions of neighbouring segments."""
-    slopes = hcc.slopes(Z, [segments[0][0], *(b for _, b in segments)])
-    return cosine.adjacent(slopes) if len(slopes) > 1 else np.empty(0)
-
-
-def draw_take(seg: Segmentation, path: Path, title: str = "") -> Path:
+def draw_take(seg: Segmentation, path: Path, title: str = "", prefix: str = "prim_") -> Path:
+    """Three rows over the take's frames: the body's main movement directions, its speed, each cut's strength."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     Z = seg.trajectory
-    t = np.arange(seg.frames) / seg.fps
-    cuts = seg.boundaries / seg.fps
-    fig, (top, bottom) = plt.subplots(2, 1, figsize=(11, 5.5), sharex=True, height_ratios=(3, 2))
-    for i in range(min(3, Z.shape[1])):
-        top.plot(t, Z[:, i], lw=1.2, label=f"PC {i + 1}")
-    for c in cuts:
-        top.axvline(c, color="0.3", lw=0.7, alpha=0.6)
-        bottom.axvline(c, color="0.3", lw=0.7, alpha=0.6)
-    top.set_ylabel("principal components")
-    top.legend(loc="upper right", fontsize=8, ncols=3)
+    frames = np.arange(seg.frames) + seg.first_frame
+    cuts = seg.boundary_frames
+    fig, (top, middle, bottom) = plt.subplots(3, 1, figsize=(12, 7), sharex=True, height_ratios=(3, 2, 2))
+    shown = min(3, Z.shape[1])
+    for i in range(shown):
+        top.plot(frames, Z[:, i], lw=1.2, label=f"movement direction {i + 1}")
+    speed = baselines.speed(Z) * seg.fps
+    middle.plot(frames, speed, color="0.35", lw=1.0, label="speed of the whole body (feature units / s)")
+    bottom.bar(cuts, seg.strengths, width=max(1.0, seg.frames / 400), color="C3",
+               label="strength of each cut: how sharply the motion turns there (degrees)")  # fmt: skip
+    if seg.method == "hcc":
+        bottom.axhline(seg.settings.merge_angle, color="C3", lw=0.8, ls="--",
+                       label=f"granularity: cuts weaker than {seg.settings.merge_angle:g}° merge away")  # fmt: skip
+    for ax in (top, middle, bottom):
+        for c in cuts:
+            ax.axvline(c, color="0.3", lw=0.6, alpha=0.5)
+    for i, c in enumerate(cuts.tolist(), start=1):
+        top.annotate(f"{prefix}{i:03d}", (c, 1.0), xycoords=("data", "axes fraction"), rotation=90,
+                     fontsize=6, va="bottom", ha="center", color="0.25")  # fmt: skip
+    top.set_ylabel("pose (principal\ncomponents)")
+    top.legend(loc="lower right", fontsize=7, ncols=shown)
     top.set_title(
-        f"{title}  {seg.method}: {seg.boundaries.size} boundaries, "
-        f"{seg.components} components ({seg.explained_variance:.0%} variance)",
-        fontsize=10,
+        f"{title}  {seg.method}: {seg.boundaries.size} cuts, {seg.boundaries.size + 1} primitives; "
+        f"the pose is summarised by {seg.components} directions of movement "
+        f"({seg.explained_variance:.0%} of its variation), {shown} drawn",
+        fontsize=9,
+        pad=28,
     )
-    step = cosine.adjacent(cosine.velocities(Z))
-    bottom.plot(t[1:-1], step, color="0.7", lw=0.8, label="adjacent velocities")
-    between = segment_distances(Z, seg.segments)
-    if between.size:
-        bottom.plot(cuts, between, "o", color="C3", ms=4, label="adjacent primitives")
-    bottom.axhline(1.0, color="C3", lw=0.8, ls="--")
-    bottom.set_ylim(-0.05, 2.05)
-    bottom.set_ylabel("cosine distance")
-    bottom.set_xlabel("seconds")
-    bottom.legend(loc="upper right", fontsize=8)
+    middle.set_ylabel("speed")
+    middle.legend(loc="upper right", fontsize=7)
+    bottom.set_ylim(0, 185)
+    bottom.set_ylabel("cut strength (°)")
+    bottom.set_xlabel(f"frame ({seg.fps:g} fps); grey lines are the markers")
+    bottom.legend(loc="upper right", fontsize=7)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)

@@ -3,7 +3,7 @@
 import bpy
 
 from .. import core
-from . import api
+from . import api, live
 from .action_io import ActionError, frame_range
 from .properties import MARKER_PREFIX, READ_NAMES, DetectionProperties, OutputProperties
 
@@ -44,17 +44,11 @@ class ArmatureActionMixin:
         return core.Settings(**fields), {name: self.value(context, name) for name in READ_NAMES}
 
     def detect(self, context: bpy.types.Context) -> core.Segmentation:
+        """Segment the active armature, and keep the result for the granularity slider."""
         settings, reading = self.settings(context)
-        return api.segment(context.active_object, settings, scene=context.scene, **reading)
-
-
-def remember(context: bpy.types.Context, seg: core.Segmentation, actions: int = 0) -> None:
-    """Show a successful run in the panel (a failed one leaves the last result as it was)."""
-    result = context.window_manager.mocapseg_result
-    obj = context.active_object
-    result.armature, result.action, result.method = obj.name, obj.animation_data.action.name, seg.method
-    result.boundaries, result.components = seg.boundaries.size, seg.components
-    result.variance, result.seconds, result.actions = seg.explained_variance, seg.timings["total"], actions
+        seg = api.segment(context.active_object, settings, scene=context.scene, **reading)
+        live.remember(context.active_object, seg, settings, reading, context.scene)
+        return seg
 
 
 def summary(seg: core.Segmentation) -> str:
@@ -80,7 +74,7 @@ class MOCAPSEG_OT_detect_boundaries(ArmatureActionMixin, DetectionProperties, bp
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         api.write_markers(context.scene, seg, self.value(context, "marker_prefix"))
-        remember(context, seg)
+        live.show(context, context.active_object, seg)
         self.report({"INFO"}, summary(seg))
         return {"FINISHED"}
 
@@ -127,7 +121,7 @@ class MOCAPSEG_OT_split_action(ArmatureActionMixin, DetectionProperties, OutputP
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
         if seg is not None:
-            remember(context, seg, len(actions))
+            live.show(context, obj, seg, len(actions))
         elif context.window_manager.mocapseg_result.armature == obj.name:
             context.window_manager.mocapseg_result.actions = len(actions)
         self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'")
@@ -154,5 +148,24 @@ class MOCAPSEG_OT_clear_markers(bpy.types.Operator):
         return {"FINISHED"}
 
 
-classes = (MOCAPSEG_OT_detect_boundaries, MOCAPSEG_OT_split_action, MOCAPSEG_OT_clear_markers)
+class MOCAPSEG_OT_jump_to_frame(bpy.types.Operator):
+    """Move the playhead to this primitive's first frame"""
+
+    bl_idname = "mocapseg.jump_to_frame"
+    bl_label = "Jump to Primitive"
+    bl_options = {"INTERNAL"}
+
+    frame: bpy.props.IntProperty(name="Frame")
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        context.scene.frame_set(self.frame)
+        return {"FINISHED"}
+
+
+classes = (
+    MOCAPSEG_OT_detect_boundaries,
+    MOCAPSEG_OT_split_action,
+    MOCAPSEG_OT_clear_markers,
+    MOCAPSEG_OT_jump_to_frame,
+)
 register, unregister = bpy.utils.register_classes_factory(classes)

@@ -7,6 +7,8 @@ import bpy
 DETECTION = ("method", "merge_angle", "min_length", "cutoff_hz", "filter_order", "variance", "representation")
 READING = ("bones", "include_root_location", "fps")
 OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
+#: primitives listed in the panel (the markers show them all)
+LISTED = 200
 
 
 class MocapsegPanel:
@@ -39,6 +41,25 @@ class MocapsegPanel:
             box.label(text=f"{result.components} components, {result.variance:.0%} variance")
             if result.actions:
                 box.label(text=f"{result.actions} primitive actions made")
+            header, body = layout.panel(f"mocapseg_primitives_{self.bl_space_type.lower()}", default_closed=True)
+            header.label(text=f"Primitives ({len(result.primitives)})")
+            if body:
+                self.draw_primitives(body, result, context.scene)
+
+    @staticmethod
+    def draw_primitives(layout: bpy.types.UILayout, result, scene: bpy.types.Scene) -> None:
+        """One row per primitive: start frame (click to jump there), end, length, strength of its first cut."""
+        fps = scene.render.fps / scene.render.fps_base
+        prefix = scene.mocapseg.marker_prefix
+        col = layout.column(align=True)
+        for item in result.primitives[:LISTED]:
+            row = col.row(align=True)
+            name = "start" if item.index == 1 else f"{prefix}{item.index - 1:03d}"
+            row.operator("mocapseg.jump_to_frame", text=f"{name}  {item.start}").frame = item.start
+            row.label(text=f"to {item.end}, {(item.end - item.start) / fps:.2f} s")
+            row.label(text="" if item.strength < 0 else f"{item.strength:.0f}°")
+        if len(result.primitives) > LISTED:
+            col.label(text=f"… and {len(result.primitives) - LISTED} more")
 
 
 class MOCAPSEG_PT_view3d(MocapsegPanel, bpy.types.Panel):

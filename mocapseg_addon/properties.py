@@ -96,8 +96,26 @@ OUTPUT_NAMES = tuple(OutputProperties.__annotations__)
 READ_NAMES = ("bones", "include_root_location", "fps")
 
 
+def _regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
+    from . import live  # live reads these properties, so it is imported when first needed
+
+    live.regranulate(group, context)
+
+
 class MocapsegSettings(DetectionProperties, OutputProperties, bpy.types.PropertyGroup):
-    """The panel's settings, saved with the scene."""
+    """The panel's settings, saved with the scene; moving the granularity re-cuts the last detection."""
+
+    merge_angle: _float("merge_angle", update=_regranulate)
+    min_length: _float("min_length", update=_regranulate)
+
+
+class MocapsegPrimitive(bpy.types.PropertyGroup):
+    """One primitive of the last result, for the panel's list."""
+
+    index: bpy.props.IntProperty(name="Index")
+    start: bpy.props.IntProperty(name="Start")
+    end: bpy.props.IntProperty(name="End")
+    strength: bpy.props.FloatProperty(name="Strength", description="Degrees; -1 for the take's own start")
 
 
 class MocapsegResult(bpy.types.PropertyGroup):
@@ -111,9 +129,10 @@ class MocapsegResult(bpy.types.PropertyGroup):
     variance: bpy.props.FloatProperty(name="Variance", subtype="FACTOR")
     seconds: bpy.props.FloatProperty(name="Seconds")
     actions: bpy.props.IntProperty(name="Actions Made")
+    primitives: bpy.props.CollectionProperty(type=MocapsegPrimitive)
 
 
-classes = (MocapsegSettings, MocapsegResult)
+classes = (MocapsegSettings, MocapsegPrimitive, MocapsegResult)
 
 
 def register() -> None:

@@ -361,3 +361,32 @@ def test_a_failed_split_leaves_the_last_result_as_it_was(fresh) -> None:
         bpy.ops.mocapseg.split_action(cut_at="DETECT", name_template="{shot}", cutoff_hz=2.0)
     assert (result.armature, result.boundaries, result.seconds) == before
     assert obj.animation_data.action.name == "12_01"
+
+
+def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_action(ext, fresh, monkeypatch) -> None:
+    obj = import_bvh("131_03.bvh")
+    features, first = reference_features(ext, obj)
+    reads = []
+    pose_features = ext.mocapseg_addon.pose_features
+    read = pose_features.read
+    monkeypatch.setattr(pose_features, "read", lambda *a, **k: reads.append(1) or read(*a, **k))
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    assert len(reads) == 1
+    for merge_angle, min_length in ((60.0, 0.0), (120.0, 0.0), (60.0, 0.3)):
+        fresh.mocapseg.merge_angle, fresh.mocapseg.min_length = merge_angle, min_length
+        want = ext.core.segment(features, scene_fps(fresh), merge_angle=merge_angle, min_length=min_length)
+        assert sorted(m.frame for m in fresh.timeline_markers) == (want.boundaries + first).tolist()
+    assert len(reads) == 1  # every re-cut came from the cache
+    result = bpy.context.window_manager.mocapseg_result
+    assert len(result.primitives) == want.boundaries.size + 1
+    assert [p.start for p in result.primitives][1:] == (want.boundaries + first).tolist()
+    assert result.primitives[1].strength == pytest.approx(want.strengths[0])
+    bpy.ops.mocapseg.jump_to_frame(frame=result.primitives[2].start)
+    assert fresh.frame_current == result.primitives[2].start
+    # a filter setting changed: the cached detection no longer applies, the markers stay until the next Detect
+    before = markers(fresh)
+    fresh.mocapseg.cutoff_hz = 2.0
+    fresh.mocapseg.merge_angle = 90.0
+    assert markers(fresh) == before and len(reads) == 1
+    bpy.ops.mocapseg.detect_boundaries()
+    assert len(reads) == 2

@@ -1,37 +1,52 @@
-"""Batch segmentation of BVH takes with mocapseg: import, detect, mark, optionally split, save, summarise.
+"""Batch segmentation of BVH takes with mocapseg: import, detect, mark, optionally split and export, save, summarise.
 
     blender --background --python mocapseg_batch.py -- [options] FILES_OR_FOLDERS...
     python -m mocapseg_batch [options] FILES_OR_FOLDERS...     (bpy module, from the checkout)
 
 Run with --help for every option; the segmentation options are the fields of
-``core.Settings``, with its defaults.  The parent process only plans, spawns
-one worker process per take (``--jobs`` at a time) and collects what each
-wrote, so a crash or a bad file costs one take and never the run.  Each
-worker gets its job as JSON and uses the same ``api`` as the operators.
-Under Blender the add-on comes from the installed extension; with the bpy
-module, from this checkout installed in the venv (``pip install -e .``).
+``core.Settings``, with its defaults.  Exit status: 0 every take done (or
+already up to date), 1 some takes failed (each is a row of ``summary.csv``
+with its cause), 2 bad usage (one message, nothing done).
+
+This process only plans and collects: ``--jobs`` long-lived Blender workers
+(``mocapseg_batch_worker.py``) take the takes one after another, each from
+factory settings.  A take whose worker crashes or overruns ``--timeout`` is
+that take's failure; the worker is replaced and the run goes on.  A take is
+skipped only when its input (size, modification time, SHA-256), every option
+and the mocapseg version match what its JSON records and every output it
+needs is there and complete.
 """
 
 from __future__ import annotations
 
 import argparse
 import csv
+import hashlib
 import importlib
+import io
 import json
+import math
 import os
+import queue
 import subprocess
 import sys
+import tempfile
+import threading
 import time
-from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+import tomllib
+from collections import deque
+from dataclasses import dataclass, field
 from pathlib import Path
 
 HERE = Path(__file__).resolve()
+WORKER = HERE.with_name("mocapseg_batch_worker.py")
+RESULT = "@@mocapseg-result "
 SUMMARY_CSV = "summary.csv"
 CSV_FIELDS = ("take", "status", "source", "frames", "fps", "boundaries", "components", "seconds", "error")
-READ_OPTIONS = {"bones": "ALL", "include_root_location": False, "fps": 0.0}
-OUTPUT_OPTIONS = {"marker_prefix": "prim_", "name_template": "{action}_prim{index:03d}", "start_at_one": False,
-                  "nla": False}  # fmt: skip
+READ_OPTIONS = ("bones", "include_root_location", "fps")
+OUTPUT_OPTIONS = ("marker_prefix", "name_template", "start_at_one", "nla")
+EXPORTS = {"gltf": ".gltf", "fbx": ".fbx"}
+OK, FAILED, USAGE = 0, 1, 2
 
 
 def package():
@@ -39,15 +54,19 @@ def package():
     import bpy
 
     for repo in bpy.context.preferences.extensions.repos:
-        name = f"bl_ext.{repo.module}.mocapseg"
         try:
-            return importlib.import_module(name)
+            return importlib.import_module(f"bl_ext.{repo.module}.mocapseg")
         except ImportError:
             continue
     return importlib.import_module("mocapseg")
 
 
-# --- arguments -----------------------------------------------------------------------------------
+def printable(text: str) -> str:
+    """A name that may hold undecodable bytes (kept as surrogates), safe to print and to write as UTF-8."""
+    return text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+
+
+# --- options -------------------------------------------------------------------------------------------
 
 
 def _flag(name: str) -> str:
@@ -58,13 +77,19 @@ def parser(core) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="mocapseg_batch",
         description="Cut BVH takes into motion primitives: one .blend with markers, a JSON per take, one CSV.",
+        epilog="Exit status: 0 all takes done or up to date, 1 some takes failed, 2 bad usage.",
     )
     ap.add_argument("inputs", nargs="*", type=Path, help="BVH files or folders (searched recursively)")
     ap.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="takes in parallel (default: cores)")
-    ap.add_argument("--force", action="store_true", help="redo takes whose outputs are newer than their input")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (default: cores)")
+    ap.add_argument("--force", action="store_true", help="redo every take, even those up to date")
     ap.add_argument("--split", action="store_true", help="also split each take into one action per primitive")
+    ap.add_argument("--export", action="append", choices=tuple(EXPORTS), default=[],
+                    help="also write <take>.gltf / <take>.fbx with one clip per primitive (needs --split)")  # fmt: skip
     ap.add_argument("--plots", action="store_true", help="also draw a PNG per take (needs matplotlib, dev venv)")
+    ap.add_argument("--timeout", type=float, default=900.0, help="seconds one take may take (default: 900)")
+    ap.add_argument("--worker-takes", type=int, default=0,
+                    help="start a fresh worker after this many takes (default 0: never)")  # fmt: skip
     for name in core.settings.FIELDS:
         d = core.settings.describe(name)
         ap.add_argument(
@@ -75,219 +100,386 @@ def parser(core) -> argparse.ArgumentParser:
             choices=d["choices"] or None,
             help=f"{d['help']} (default: {d['default']})".replace("%", "%%"),
         )
-    ap.add_argument("--bones", choices=("ALL", "SELECTED"), default="ALL", help="bones to read (default: ALL)")
+    ap.add_argument("--bones", default="ALL", help="ALL (default); a batch has no bone selection")
     ap.add_argument("--include-root-location", action="store_true", help="add the root bone's location curves")
     ap.add_argument("--fps", type=float, default=0.0, help="frame rate of the takes; 0 (default) reads each file's")
     ap.add_argument("--marker-prefix", default="prim_", help="marker names: prefix + number (default: prim_)")
-    ap.add_argument("--name-template", default=OUTPUT_OPTIONS["name_template"], help="primitive action names")
+    ap.add_argument("--name-template", default="{action}_prim{index:03d}", help="primitive action names")
     ap.add_argument("--start-at-one", action="store_true", help="move every primitive to start at frame 1")
-    ap.add_argument("--nla", action="store_true", help="lay the primitives out as NLA strips (with --split)")
-    ap.add_argument("--worker", help=argparse.SUPPRESS)
+    ap.add_argument("--nla", action="store_true", help="lay the primitives out as NLA strips (needs --split)")
     return ap
 
 
-# --- planning (parent) ---------------------------------------------------------------------------
-
-
-@dataclass
-class Job:
-    source: Path
-    name: str
-
-    def outputs(self, out: Path) -> tuple[Path, Path]:
-        return out / f"{self.name}.json", out / f"{self.name}.blend"
-
-
-def find_takes(inputs: list[Path]) -> list[Job]:
-    """Every BVH under ``inputs``, each with an output name unique in the run."""
-    files: list[Path] = []
-    for item in inputs:
-        if item.is_dir():
-            files.extend(sorted(p for p in item.rglob("*") if p.suffix.lower() == ".bvh"))
-        else:
-            files.append(item)
-    jobs, seen = [], set()
-    for path in files:
-        name = path.stem
-        if name in seen:
-            name = f"{path.parent.name}_{path.stem}"
-        while name in seen:
-            name += "_"
-        seen.add(name)
-        jobs.append(Job(path, name))
-    return jobs
-
-
-def up_to_date(job: Job, out: Path) -> bool:
-    try:
-        src = job.source.stat().st_mtime
-        return all(p.stat().st_mtime > src for p in job.outputs(out))
-    except FileNotFoundError:
-        return False
-
-
-def worker_command() -> list[str]:
-    """How to start one more Blender: the Blender binary, or this Python for the bpy module."""
-    import bpy
-
-    if bpy.app.binary_path and Path(bpy.app.binary_path).name.lower().startswith("blender"):
-        return [bpy.app.binary_path, "--background", "--python", str(HERE), "--"]
-    return [sys.executable, str(HERE)]
-
-
-def run(args: argparse.Namespace, core) -> int:
-    jobs = find_takes(args.inputs)
-    if not jobs:
-        print("mocapseg_batch: no BVH files found in " + ", ".join(map(str, args.inputs)), file=sys.stderr)
-        return 2
+def check(args: argparse.Namespace, core) -> tuple[object | None, str | None]:
+    """The run's ``core.Settings``, or what is wrong with the options (before any work starts)."""
+    if not args.inputs:
+        return None, "no inputs: give BVH files or folders"
     try:
         settings = core.Settings(**{name: getattr(args, name) for name in core.settings.FIELDS})
     except ValueError as exc:
-        print(f"mocapseg_batch: {exc}", file=sys.stderr)
-        return 2
-    args.out.mkdir(parents=True, exist_ok=True)
-    command = worker_command()
-    task = {
-        "settings": settings.to_dict(),
-        "read": {k: getattr(args, k) for k in READ_OPTIONS},
-        "output": {k: getattr(args, k) for k in OUTPUT_OPTIONS},
-        "split": args.split,
-        "plots": args.plots,
-        "out": str(args.out.resolve()),
-    }
-    rows: list[dict[str, object]] = []
-    start = time.perf_counter()
-
-    def one(job: Job) -> dict[str, object]:
-        json_path, _ = job.outputs(args.out)
-        if not args.force and up_to_date(job, args.out):
-            return _row_from_json(job, json_path, "skipped")
-        for stale in job.outputs(args.out):
-            stale.unlink(missing_ok=True)
-        t0 = time.perf_counter()
-        spec = json.dumps({**task, "source": str(job.source.resolve()), "name": job.name})
-        proc = subprocess.run([*command, "--worker", spec], capture_output=True, text=True)
-        if proc.returncode == 0 and json_path.exists():
-            return _row_from_json(job, json_path, "ok")
-        error = _last_error(proc.stderr + proc.stdout) or f"worker exited with status {proc.returncode}"
-        return {"take": job.name, "status": "failed", "source": str(job.source), "error": error,
-                "seconds": round(time.perf_counter() - t0, 3)}  # fmt: skip
-
-    with ThreadPoolExecutor(max_workers=max(1, args.jobs)) as pool:
-        for done, row in enumerate(pool.map(one, jobs), start=1):
-            rows.append(row)
-            detail = (
-                f"{row.get('boundaries', '?')} boundaries" if row["status"] != "failed" else f"FAILED: {row['error']}"
-            )
-            print(f"[{done}/{len(jobs)}] {row['take']}: {row['status']}, {detail}, {row.get('seconds', 0)} s",
-                  flush=True)  # fmt: skip
-    with open(args.out / SUMMARY_CSV, "w", newline="") as fh:
-        writer = csv.DictWriter(fh, fieldnames=CSV_FIELDS, extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(rows)
-    failed = [r for r in rows if r["status"] == "failed"]
-    print(
-        f"mocapseg_batch: {len(rows) - len(failed)} of {len(rows)} takes done in {time.perf_counter() - start:.1f} s; "
-        f"summary in {args.out / SUMMARY_CSV}",
-        flush=True,
-    )
-    return 1 if failed else 0
+        return None, str(exc)
+    if not math.isfinite(args.fps) or args.fps < 0:
+        return None, f"--fps must be 0 (each file's rate) or a positive number, got {args.fps}"
+    if args.bones != "ALL":
+        return None, f"--bones {args.bones}: a batch has no bone selection; only ALL is possible"
+    if args.nla and not args.split:
+        return None, "--nla lays out the primitives of --split: add --split"
+    if args.export and not args.split:
+        return None, "--export writes one clip per primitive action: add --split"
+    if args.jobs < 1 or args.worker_takes < 0 or not args.timeout > 0:
+        return None, "--jobs must be at least 1, --worker-takes at least 0 and --timeout positive"
+    if not args.marker_prefix:
+        return None, "--marker-prefix must not be empty"
+    try:
+        args.name_template.format(action="take", index=1, start=1, end=2)
+    except (KeyError, IndexError, ValueError) as exc:
+        return None, f"--name-template {args.name_template!r} is not valid: {exc}"
+    out = args.out
+    if out.exists() and not out.is_dir():
+        return None, f"--out {out} is a file, not a folder"
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        fd, probe = tempfile.mkstemp(dir=out, prefix=".mocapseg-probe-")
+        os.close(fd)
+        os.unlink(probe)
+    except OSError as exc:
+        return None, f"--out {out} cannot be written: {exc.strerror or exc}"
+    return settings, None
 
 
-def _row_from_json(job: Job, path: Path, status: str) -> dict[str, object]:
-    data = json.loads(path.read_text())
-    return {
-        "take": job.name,
-        "status": status,
-        "source": data["source"],
-        "frames": data["frames"],
-        "fps": round(data["fps"], 3),
-        "boundaries": len(data["boundaries"]["frames"]),
-        "components": data["components"],
-        "seconds": round(data["timings"]["take"], 3),
-        "error": "",
-    }
+# --- planning --------------------------------------------------------------------------------------------
 
 
-def _last_error(text: str) -> str:
-    """The worker's own message if it left one, else the last error line of a crash."""
-    lines = [line.strip() for line in text.splitlines() if line.strip()]
-    ours = [line for line in lines if line.startswith("mocapseg_batch: ")]
-    if ours:
-        return ours[-1].removeprefix("mocapseg_batch: ")
-    errors = [line for line in lines if "Error" in line]
-    return (errors or lines or [""])[-1]
+@dataclass
+class Take:
+    source: Path
+    name: str  # the output name: the path below its input folder, without the suffix
+    root: str  # the input folder's name, to tell apart takes of the same name from two folders
+    real: str = ""
+    problem: str = ""
+    record: dict = field(default_factory=dict)
 
 
-# --- one take (worker) ---------------------------------------------------------------------------
+def _explain(exc: OSError) -> str:
+    return f"{exc.strerror or exc.__class__.__name__} ({printable(os.fsdecode(exc.filename or ''))})"
 
 
-def work(task: dict, mocapseg) -> int:
-    """Import one take, segment it, write markers, split if asked, save the .blend and its JSON."""
+def find_takes(inputs: list[Path]) -> list[Take]:
+    """Every BVH under ``inputs``, named after its path below the folder given, the same in any argument order.
+
+    Symlinked folders are followed once each (a loop is entered once); a
+    file reached twice is one take; an input that cannot be read is a take
+    that fails with the reason.
+    """
+    found: list[Take] = []
+    for item in inputs:
+        try:
+            is_dir = item.is_dir()
+            if not is_dir:
+                item.stat()
+        except OSError as exc:
+            found.append(Take(item, item.stem or item.name, item.parent.name, problem=_explain(exc)))
+            continue
+        if not is_dir:
+            found.append(Take(item, item.stem, item.resolve().parent.name))
+            continue
+        root_name = item.resolve().name
+        seen_dirs: set[tuple[int, int]] = set()
+        for folder, dirs, files in os.walk(item, followlinks=True):
+            st = os.stat(folder)
+            if (st.st_dev, st.st_ino) in seen_dirs:
+                dirs[:] = []
+                continue
+            seen_dirs.add((st.st_dev, st.st_ino))
+            dirs.sort()
+            for f in sorted(files):
+                if f.lower().endswith(".bvh"):
+                    path = Path(folder) / f
+                    name = path.relative_to(item).with_suffix("").as_posix()
+                    found.append(Take(path, name, root_name))
+    for t in found:
+        if not t.problem:
+            try:
+                t.real = os.path.realpath(t.source, strict=True)
+                if not os.path.isfile(t.real):
+                    t.problem = "not a file"
+            except OSError as exc:
+                t.problem = _explain(exc)
+    # one take per real file, and names that do not depend on the order of the arguments
+    found.sort(key=lambda t: (t.name, os.fsencode(t.source)))
+    unique, reals = [], set()
+    for t in found:
+        if t.real and t.real in reals:
+            continue
+        reals.add(t.real)
+        unique.append(t)
+    names: dict[str, list[Take]] = {}
+    for t in unique:
+        names.setdefault(t.name, []).append(t)
+    for same in names.values():
+        if len(same) > 1:
+            for i, t in enumerate(same):
+                t.name = f"{t.root}/{t.name}" if len({x.root for x in same}) == len(same) else f"{t.name}-{i + 1}"
+    return unique
+
+
+def record(path: Path) -> dict:
+    """What identifies the input's content: size, modification time and SHA-256."""
+    st = os.stat(path)
+    with open(path, "rb") as fh:
+        digest = hashlib.file_digest(fh, "sha256").hexdigest()
+    return {"size": st.st_size, "mtime_ns": st.st_mtime_ns, "sha256": digest}
+
+
+def outputs_of(take: Take, out: Path, args: argparse.Namespace) -> dict[str, Path]:
+    base = out / take.name
+    paths = {"json": base.with_suffix(".json"), "blend": base.with_suffix(".blend")}
+    if args.plots:
+        paths["png"] = base.with_suffix(".png")
+    for kind in args.export:
+        paths[kind] = base.with_suffix(EXPORTS[kind])
+    return paths
+
+
+def every_output(take: Take, out: Path) -> list[Path]:
+    base = out / take.name
+    return [base.with_suffix(s) for s in (".json", ".blend", ".png", ".gltf", ".bin", ".fbx")]
+
+
+MAGIC = {".blend": (b"BLENDER", b"\x28\xb5\x2f\xfd", b"\x1f\x8b"), ".png": (b"\x89PNG",), ".fbx": (b"Kaydara FBX",)}
+
+
+def complete(path: Path) -> bool:
+    """Whether an output is there and whole (by its own format's header, or a full parse for JSON)."""
+    try:
+        if path.suffix in (".json", ".gltf"):
+            data = json.loads(path.read_text())
+            if path.suffix == ".gltf":
+                buffer = path.with_name(data["buffers"][0]["uri"])
+                return buffer.stat().st_size >= data["buffers"][0]["byteLength"]
+            return True
+        with open(path, "rb") as fh:
+            return fh.read(16).startswith(MAGIC[path.suffix])
+    except (OSError, ValueError, KeyError, IndexError):
+        return False
+
+
+def up_to_date(take: Take, paths: dict[str, Path], options: dict, version: str) -> bool:
+    if not all(complete(p) for p in paths.values()):
+        return False
+    data = json.loads(paths["json"].read_text())
+    return data.get("input") == take.record and data.get("options") == options and data.get("version") == version
+
+
+# --- workers ---------------------------------------------------------------------------------------------
+
+
+def worker_command(package_name: str) -> list[str]:
+    """How to start one more Blender (the Blender binary, or this Python for the bpy module) using ``package_name``."""
     import bpy
 
-    api = importlib.import_module(f"{mocapseg.__name__}.mocapseg_addon.api")
-    core = importlib.import_module(f"{mocapseg.__name__}.core")
-    t0 = time.perf_counter()
-    source, out = Path(task["source"]), Path(task["out"])
-    json_path, blend_path = Job(source, task["name"]).outputs(out)
-    output = task["output"]
-    try:
-        if not source.is_file() or source.stat().st_size == 0:
-            raise api.ActionError(f"{source.name} is empty or missing")
-        bpy.ops.wm.read_homefile(use_empty=True)
+    if bpy.app.binary_path and Path(bpy.app.binary_path).name.lower().startswith("blender"):
+        return [bpy.app.binary_path, "--background", "--python", str(WORKER), "--", package_name]
+    return [sys.executable, str(WORKER), package_name]
+
+
+class Worker:
+    """One long-lived Blender process and the lines it answers with."""
+
+    def __init__(self, command: list[str]) -> None:
+        self.proc = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+        self.answers: queue.Queue[dict | None] = queue.Queue()
+        self.errors: deque[str] = deque(maxlen=20)
+        self.takes = 0
+        threading.Thread(target=self._read, daemon=True).start()
+        threading.Thread(target=self._drain, daemon=True).start()
+
+    def _read(self) -> None:
+        for raw in self.proc.stdout:
+            line = raw.decode("utf-8", "replace")
+            if RESULT in line:
+                self.answers.put(json.loads(line.split(RESULT, 1)[1]))
+        self.answers.put(None)  # the process has gone
+
+    def _drain(self) -> None:
+        for raw in self.proc.stderr:
+            self.errors.append(raw.decode("utf-8", "replace").rstrip())
+
+    def ask(self, job: dict, timeout: float) -> dict:
+        """The worker's answer to ``job``; a crash or a timeout becomes the take's error (and ends the worker)."""
+        self.takes += 1
         try:
-            result = bpy.ops.import_anim.bvh(filepath=str(source), update_scene_fps=True)
-        except (RuntimeError, ValueError, IndexError, KeyError) as exc:
-            reason = str(exc).strip().splitlines()[-1] if str(exc).strip() else exc.__class__.__name__
-            raise api.ActionError(f"{source.name} is not a readable BVH file ({reason})") from None
-        if result != {"FINISHED"}:
-            raise api.ActionError(f"{source.name}: the BVH importer gave up")
-        scene = bpy.context.scene
-        obj = bpy.context.view_layer.objects.active
-        seg = api.segment(obj, core.Settings(**task["settings"]), scene=scene, **task["read"])
-        api.write_markers(scene, seg, output["marker_prefix"])
-        made = []
-        if task["split"]:
-            made = [
-                a.name
-                for a in api.split(
-                    obj, seg, name_template=output["name_template"], start_at_one=output["start_at_one"],
-                    nla=output["nla"],
-                )
-            ]  # fmt: skip
-        bpy.ops.wm.save_as_mainfile(filepath=str(blend_path))
-        frames = seg.boundary_frames.tolist()
-        summary = {
-            "source": str(source),
-            "fps": seg.fps,
-            "frames": seg.frames,
-            "frame_range": [seg.first_frame, seg.first_frame + seg.frames - 1],
-            "parameters": {**seg.settings.to_dict(), **task["read"], **output},
-            "boundaries": {
-                "frames": frames,
-                "seconds": [(f - seg.first_frame) / seg.fps for f in frames],
-                "strengths": seg.strengths.round(3).tolist(),
-            },
-            "segments": [list(s) for s in seg.segment_frames],
-            "components": seg.components,
-            "explained_variance": seg.explained_variance,
-            "actions": made,
-            "timings": {**seg.timings, "take": time.perf_counter() - t0},
-            "blend": str(blend_path),
-        }
-        if task["plots"]:
+            self.proc.stdin.write((json.dumps(job) + "\n").encode())
+            self.proc.stdin.flush()
+            answer = self.answers.get(timeout=timeout)
+        except queue.Empty:
+            self.stop()
+            return {"error": f"timed out after {timeout:g} s (the worker was stopped)"}
+        except OSError:
+            answer = None
+        if answer is None:
+            code = self.proc.wait()
+            cause = f"killed by signal {-code}" if code < 0 else f"exited with status {code}"
+            last = next((e for e in reversed(self.errors) if e.strip()), "")
+            return {"error": f"the worker crashed ({cause})" + (f": {last}" if last else "")}
+        return answer
+
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def stop(self) -> None:
+        if self.alive():
+            self.proc.kill()
+        self.proc.wait()
+
+    def close(self) -> None:
+        if self.alive():
+            self.proc.stdin.close()
             try:
-                plot = importlib.import_module(f"{mocapseg.__name__}.dev.plot")
-            except ImportError as exc:
-                raise api.ActionError(f"--plots needs the checkout's dev tools and matplotlib ({exc})") from None
-            png = out / f"{task['name']}.png"
-            summary["plot"] = str(plot.draw_take(seg, png, title=source.name, prefix=output["marker_prefix"]))
-        json_path.write_text(json.dumps(summary, indent=2))
-    except api.ActionError as exc:
-        print(f"mocapseg_batch: {exc}", file=sys.stderr)
-        return 1
-    return 0
+                self.proc.wait(timeout=30)
+            except subprocess.TimeoutExpired:
+                self.stop()
+
+
+def run_jobs(jobs: list[dict], args: argparse.Namespace, package_name: str, report) -> None:
+    """Hand ``jobs`` to ``--jobs`` workers; ``report(job, answer)`` for each as it finishes."""
+    todo: queue.Queue[dict] = queue.Queue()
+    for job in jobs:
+        todo.put(job)
+    command = worker_command(package_name)
+
+    def serve() -> None:
+        worker = None
+        while True:
+            try:
+                job = todo.get_nowait()
+            except queue.Empty:
+                break
+            if worker is None or not worker.alive():
+                try:
+                    worker = Worker(command)
+                except OSError as exc:
+                    report(job, {"error": f"could not start a worker ({exc.strerror or exc}: {command[0]})"})
+                    continue
+            report(job, worker.ask(job, args.timeout))
+            if args.worker_takes and worker.takes >= args.worker_takes:
+                worker.close()
+                worker = None
+        if worker is not None:
+            worker.close()
+
+    threads = [threading.Thread(target=serve) for _ in range(min(args.jobs, len(jobs)))]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+
+
+# --- the run ---------------------------------------------------------------------------------------------
+
+
+def atomic_write(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.partial-{os.getpid()}")
+    tmp.write_text(text, encoding="utf-8", errors="backslashreplace")
+    os.replace(tmp, path)
+
+
+def row_from_summary(name: str, status: str, data: dict) -> dict:
+    return {
+        "take": printable(name), "status": status, "source": printable(data["source"]), "frames": data["frames"],
+        "fps": round(data["fps"], 3), "boundaries": len(data["boundaries"]["frames"]),
+        "components": data["components"], "seconds": round(data["timings"]["take"], 3), "error": "",
+    }  # fmt: skip
+
+
+def write_summary(out: Path, rows: dict[str, dict]) -> None:
+    """``summary.csv``: every take of the output folder, this run's rows over the earlier runs'."""
+    merged: dict[str, dict] = {}
+    try:
+        with open(out / SUMMARY_CSV, newline="", encoding="utf-8") as fh:
+            merged = {r["take"]: r for r in csv.DictReader(fh)}
+    except (OSError, UnicodeDecodeError, csv.Error):
+        pass
+    merged = {k: r for k, r in merged.items() if r.get("status") == "failed" or (out / f"{k}.json").exists()}
+    merged.update({printable(k): v for k, v in rows.items()})  # this run's, under names that print
+    buffer = io.StringIO()
+    writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(merged[k] for k in sorted(merged))
+    atomic_write(out / SUMMARY_CSV, buffer.getvalue())
+
+
+def run(args: argparse.Namespace, mocapseg) -> int:
+    core = importlib.import_module(f"{mocapseg.__name__}.core")
+    settings, problem = check(args, core)
+    if problem:
+        print(f"mocapseg_batch: error: {problem}", file=sys.stderr)
+        return USAGE
+    version = tomllib.loads((Path(mocapseg.__file__).parent / "blender_manifest.toml").read_text())["version"]
+    read = {k: getattr(args, k) for k in READ_OPTIONS}
+    output = {k: getattr(args, k) for k in OUTPUT_OPTIONS}
+    options = {"settings": settings.to_dict(), "read": read, "output": output, "split": args.split,
+               "plots": args.plots, "export": sorted(args.export)}  # fmt: skip
+    out = args.out.resolve()
+    takes = find_takes(args.inputs)
+    if not takes:
+        print("mocapseg_batch: error: no BVH files found in " + ", ".join(map(str, args.inputs)), file=sys.stderr)
+        return USAGE
+    rows: dict[str, dict] = {}
+    lock = threading.Lock()
+    start = time.perf_counter()
+    done = [0]
+
+    def finish(name: str, row: dict) -> None:
+        with lock:
+            rows[name] = row
+            done[0] += 1
+            ok = row["status"] != "failed"
+            detail = f"{row.get('boundaries', '?')} boundaries" if ok else f"FAILED: {row['error']}"
+            print(f"[{done[0]}/{len(takes)}] {printable(name)}: {row['status']}, {detail}", flush=True)
+
+    def failed(take: Take, error: str) -> None:
+        for path in every_output(take, out):  # an old result of a take that fails now would be stale
+            path.unlink(missing_ok=True)
+        finish(take.name, {"take": printable(take.name), "status": "failed", "source": printable(str(take.source)),
+                           "error": printable(error)})  # fmt: skip
+
+    jobs = []
+    for take in takes:
+        if take.problem:
+            failed(take, take.problem)
+            continue
+        try:
+            take.record = record(Path(take.real))
+        except OSError as exc:
+            failed(take, _explain(exc))
+            continue
+        paths = outputs_of(take, out, args)
+        for path in set(every_output(take, out)) - set(paths.values()) - {paths.get("gltf", out).with_suffix(".bin")}:
+            path.unlink(missing_ok=True)  # outputs this run no longer asks for
+        if not args.force and up_to_date(take, paths, options, version):
+            finish(take.name, row_from_summary(take.name, "skipped", json.loads(paths["json"].read_text())))
+            continue
+        paths["json"].unlink(missing_ok=True)
+        paths["json"].parent.mkdir(parents=True, exist_ok=True)
+        jobs.append({"name": take.name, "source": take.real,
+                     "input": take.record, "version": version, "options": options, "settings": settings.to_dict(),
+                     "read": read, "output": output, "split": args.split, "plots": args.plots,
+                     "export": sorted(args.export), "outputs": {k: str(p) for k, p in paths.items()}})  # fmt: skip
+    by_name = {t.name: t for t in takes}
+
+    def report(job: dict, answer: dict) -> None:
+        if "summary" in answer:
+            finish(job["name"], row_from_summary(job["name"], "ok", answer["summary"]))
+        else:
+            failed(by_name[job["name"]], answer["error"])
+
+    run_jobs(jobs, args, mocapseg.__name__, report)
+    write_summary(out, rows)
+    bad = sum(r["status"] == "failed" for r in rows.values())
+    print(f"mocapseg_batch: {len(rows) - bad} of {len(rows)} takes done in {time.perf_counter() - start:.1f} s; "
+          f"summary in {out / SUMMARY_CSV}", flush=True)  # fmt: skip
+    return FAILED if bad else OK
 
 
 def script_arguments(argv: list[str]) -> list[str]:
@@ -301,17 +493,18 @@ def main() -> int:
         import scipy  # noqa: F401
     except ImportError as exc:
         print(
-            f"mocapseg_batch: {exc.name} is missing. Run inside Blender with the mocapseg extension installed, "
+            f"mocapseg_batch: error: {exc.name} is missing. Run inside Blender with the mocapseg extension installed, "
             "or in a Python with the bpy module, scipy and this checkout (see README).",
             file=sys.stderr,
         )
-        return 2
+        return USAGE
     mocapseg = package()
     core = importlib.import_module(f"{mocapseg.__name__}.core")
-    args = parser(core).parse_args(script_arguments(sys.argv))
-    if args.worker:
-        return work(json.loads(args.worker), mocapseg)
-    return run(args, core)
+    try:
+        args = parser(core).parse_args(script_arguments(sys.argv))
+    except SystemExit as exc:
+        return USAGE if exc.code else OK
+    return run(args, mocapseg)
 
 
 if __name__ == "__main__":

@@ -12,7 +12,9 @@ import bpy
 
 from .. import core
 from . import api
-from .properties import READ_NAMES
+
+#: the panel's options that say how the action is read, beside the ``core.Settings`` fields
+READ_NAMES = ("bones", "include_root_location", "fps")
 
 #: armature name -> (what the detection was made from, the detection)
 _cache: dict[str, tuple[tuple, core.Segmentation]] = {}

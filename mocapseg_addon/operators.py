@@ -5,7 +5,7 @@ import bpy
 from .. import core
 from . import api, live
 from .action_io import ActionError, frame_range
-from .properties import MARKER_PREFIX, READ_NAMES, DetectionProperties, OutputProperties
+from .properties import MARKER_PREFIX, READ_NAMES, DetectionProperties, GranularityProperties, OutputProperties
 
 
 def problem(context: bpy.types.Context) -> str | None:
@@ -58,7 +58,9 @@ def summary(seg: core.Segmentation) -> str:
     )
 
 
-class MOCAPSEG_OT_detect_boundaries(ArmatureActionMixin, DetectionProperties, bpy.types.Operator):
+class MOCAPSEG_OT_detect_boundaries(
+    ArmatureActionMixin, DetectionProperties, GranularityProperties, bpy.types.Operator
+):
     """Find motion-primitive boundaries in the active armature's action and mark each with a timeline marker"""
 
     bl_idname = "mocapseg.detect_boundaries"
@@ -79,7 +81,9 @@ class MOCAPSEG_OT_detect_boundaries(ArmatureActionMixin, DetectionProperties, bp
         return {"FINISHED"}
 
 
-class MOCAPSEG_OT_split_action(ArmatureActionMixin, DetectionProperties, OutputProperties, bpy.types.Operator):
+class MOCAPSEG_OT_split_action(
+    ArmatureActionMixin, DetectionProperties, GranularityProperties, OutputProperties, bpy.types.Operator
+):
     """Make one new action per motion primitive, cut at the markers (or at a fresh detection)"""
 
     bl_idname = "mocapseg.split_action"

@@ -9,6 +9,7 @@ and the output options belong to the Blender layer and are declared here.
 import bpy
 
 from ..core import settings as core_settings
+from . import live
 
 #: how the panel shows each choice of the enum fields
 LABELS = {
@@ -38,14 +39,12 @@ def _int(name: str):
 
 
 class DetectionProperties:
-    """Everything that decides where the cuts fall (mixed into the settings group and the operators)."""
+    """What decides where the cuts fall, but the granularity (mixed into the settings group and the operators)."""
 
     method: _enum("method")
     cutoff_hz: _float("cutoff_hz")
     filter_order: _int("filter_order")
     variance: _float("variance")
-    merge_angle: _float("merge_angle")
-    min_length: _float("min_length")
     representation: _enum("representation")
     bones: bpy.props.EnumProperty(
         name="Bones",
@@ -63,6 +62,13 @@ class DetectionProperties:
         min=0.0,
         max=10000.0,
     )
+
+
+class GranularityProperties:
+    """The operators' granularity; the panel declares its own (:class:`MocapsegSettings`), which re-cut as they move."""
+
+    merge_angle: _float("merge_angle")
+    min_length: _float("min_length")
 
 
 MARKER_PREFIX = bpy.props.StringProperty(
@@ -91,22 +97,15 @@ class OutputProperties:
     )
 
 
-DETECTION_NAMES = tuple(DetectionProperties.__annotations__)
 OUTPUT_NAMES = tuple(OutputProperties.__annotations__)
-READ_NAMES = ("bones", "include_root_location", "fps")
-
-
-def _regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    from . import live  # live reads these properties, so it is imported when first needed
-
-    live.regranulate(group, context)
+READ_NAMES = live.READ_NAMES
 
 
 class MocapsegSettings(DetectionProperties, OutputProperties, bpy.types.PropertyGroup):
     """The panel's settings, saved with the scene; moving the granularity re-cuts the last detection."""
 
-    merge_angle: _float("merge_angle", update=_regranulate)
-    min_length: _float("min_length", update=_regranulate)
+    merge_angle: _float("merge_angle", update=live.regranulate)
+    min_length: _float("min_length", update=live.regranulate)
 
 
 class MocapsegPrimitive(bpy.types.PropertyGroup):

@@ -1,10 +1,11 @@
-"""The batch script end to end: real worker processes, real BVH imports, real files written."""
+"""The batch script end to end: real worker processes, real BVH imports, real files, real crashes."""
 
 from __future__ import annotations
 
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -17,27 +18,43 @@ from testdata import BVH_FILES, DATA
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "mocapseg_batch.py"
+ZSTD = b"\x28\xb5\x2f\xfd"  # Blender 5 compresses .blend files
+ODD_NAME = os.fsdecode(b"caf\xe9 take.bvh")  # not valid UTF-8
 
 
-def run_module(*args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([sys.executable, "-m", "mocapseg_batch", *args], cwd=ROOT, capture_output=True, text=True)
+def run_module(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "mocapseg_batch", *args], cwd=ROOT, capture_output=True,
+                          text=True, errors="replace", env=env)  # fmt: skip
 
 
 def rows(out: Path) -> dict[str, dict[str, str]]:
-    with open(out / "summary.csv") as fh:
+    with open(out / "summary.csv", encoding="utf-8") as fh:
         return {r["take"]: r for r in csv.DictReader(fh)}
+
+
+def strict(path: Path) -> dict:
+    def no_constants(name: str):
+        raise ValueError(f"{path} holds {name}")
+
+    return json.loads(path.read_text(), parse_constant=no_constants)
 
 
 @pytest.fixture(scope="module")
 def library(tmp_path_factory) -> Path:
-    """The bundled takes in nested folders, plus a corrupt and an empty file."""
+    """The bundled takes in nested folders, with every kind of bad input beside them."""
     lib = tmp_path_factory.mktemp("library")
-    (lib / "walks").mkdir()
+    (lib / "walks" / "deep").mkdir(parents=True)
     for path in BVH_FILES:
         shutil.copy(path, lib / ("walks" if path.name.startswith("131") else ".") / path.name)
+    shutil.copy(DATA / "13_32.bvh", lib / "walks" / "deep" / "13_32.bvh")  # the same name one level down
     text = (DATA / "12_01.bvh").read_text()
-    (lib / "corrupt.bvh").write_text(text[: len(text) // 3].replace("CHANNELS 3", "CHANNELS 7", 2))
+    (lib / "truncated.bvh").write_text(text[: len(text) // 3])
+    (lib / "garbage.bvh").write_text(text.replace("OFFSET", "OFFSET x y z", 1))
+    (lib / "negative.bvh").write_text(re.sub(r"Frame Time:\s*", "Frame Time: -", text, count=1))
     (lib / "empty.bvh").write_text("")
+    os.symlink("loop.bvh", lib / "loop.bvh")  # a symlink loop named like a take
+    os.symlink("..", lib / "walks" / "up")  # a folder loop
+    shutil.copy(DATA / "13_32.bvh", os.path.join(os.fsencode(lib), os.fsencode(ODD_NAME)))
     return lib
 
 
@@ -48,30 +65,38 @@ def first_run(library, tmp_path_factory):
     return proc, out
 
 
-def test_every_take_gets_a_json_the_csv_and_a_blend(first_run) -> None:
+def test_every_good_take_gets_its_outputs_under_its_own_path(first_run) -> None:
     proc, out = first_run
     table = rows(out)
-    good = [p.stem for p in BVH_FILES]
-    assert set(table) == {*good, "corrupt", "empty"}
+    good = ["01_01", "10_01", "12_01", "13_32", "cmuGolf", "walks/131_01", "walks/131_02", "walks/131_03",
+            "walks/deep/13_32", "caf\\xe9 take"]  # fmt: skip
     for name in good:
         assert table[name]["status"] == "ok", table[name]
-        data = json.loads((out / f"{name}.json").read_text())
-        assert (out / f"{name}.blend").stat().st_size > 0
-        assert data["frames"] == int(table[name]["frames"]) and data["fps"] == pytest.approx(120, rel=1e-5)
+    for name in good[:-1]:
+        data = strict(out / f"{name}.json")
+        assert (out / f"{name}.blend").read_bytes().startswith((b"BLENDER", ZSTD))
+        assert data["fps"] == 120.0  # the importer's 120.00048, rounded to the common rate it is
         assert len(data["boundaries"]["frames"]) == int(table[name]["boundaries"]) > 0
-        assert data["parameters"]["cutoff_hz"] == 3.0 and data["parameters"]["method"] == "hcc"
         assert data["segments"][0][0] == data["frame_range"][0] and data["segments"][-1][1] == data["frame_range"][1]
-    for line in proc.stdout.splitlines()[:-1]:
-        assert line.startswith("[") and "/10]" in line  # a progress line per take
+    assert sum(line.startswith("[") for line in proc.stdout.splitlines()) == len(table)
 
 
-def test_bad_files_are_reported_by_name_and_fail_the_run(first_run) -> None:
+def test_each_bad_input_is_its_own_failed_row_with_the_cause(first_run) -> None:
     proc, out = first_run
     table = rows(out)
     assert proc.returncode == 1
-    assert table["empty"]["status"] == "failed" and "empty.bvh" in table["empty"]["error"]
-    assert table["corrupt"]["status"] == "failed" and "corrupt.bvh" in table["corrupt"]["error"]
-    assert not (out / "corrupt.json").exists()
+    causes = {
+        "empty": "the file is empty",
+        "truncated": "truncated: the header promises 524 frames, the file holds",
+        "negative": "Frame Time -0.0083333 is not a positive number of seconds",
+        "loop": "Too many levels of symbolic links",
+        "garbage": "Blender's BVH importer failed",
+    }
+    for name, cause in causes.items():
+        assert table[name]["status"] == "failed" and cause in table[name]["error"], table[name]
+        assert not (out / f"{name}.json").exists()
+    assert "Location:" not in table["garbage"]["error"] and "bpy/ops.py" not in table["garbage"]["error"]
+    assert not list(out.rglob(".*partial*"))  # nothing half-written left behind
 
 
 def test_boundaries_equal_a_direct_core_segment(first_run) -> None:
@@ -81,55 +106,125 @@ def test_boundaries_equal_a_direct_core_segment(first_run) -> None:
     from mocapseg.mocapseg_addon import pose_features
 
     _, out = first_run
-    for name in ("131_03", "10_01"):
-        bpy.ops.wm.read_homefile(use_empty=True)
-        bpy.ops.import_anim.bvh(filepath=str(DATA / f"{name}.bvh"), update_scene_fps=True)
+    for name in ("walks/131_03", "10_01"):
+        bpy.ops.wm.read_factory_settings(use_empty=True)
+        bpy.ops.import_anim.bvh(filepath=str(DATA / f"{Path(name).name}.bvh"), update_scene_fps=True)
         take = pose_features.read(bpy.context.view_layer.objects.active)
-        scene = bpy.context.scene
-        seg = core.segment(take.features, scene.render.fps / scene.render.fps_base)
-        data = json.loads((out / f"{name}.json").read_text())
+        seg = core.segment(take.features, 120.0)
+        data = strict(out / f"{name}.json")
         np.testing.assert_array_equal(data["boundaries"]["frames"], seg.boundaries + take.first_frame)
-        np.testing.assert_allclose(data["boundaries"]["seconds"], seg.boundaries / seg.fps)
+        np.testing.assert_allclose(data["boundaries"]["seconds"], seg.boundaries / 120.0)
+    bpy.ops.wm.open_mainfile(filepath=str(out / "01_01.blend"))
+    scene = bpy.context.scene
+    first, last = strict(out / "01_01.json")["frame_range"]
+    assert scene.frame_start <= first and scene.frame_end >= last == 2752  # imported with the take's duration
+    assert scene.render.fps / scene.render.fps_base == 120.0
 
 
-def test_reruns_skip_takes_that_are_up_to_date(tmp_path) -> None:
-    src = tmp_path / "in"
+def test_reruns_skip_only_what_is_really_up_to_date(tmp_path) -> None:
+    src, out = tmp_path / "in", tmp_path / "out"
     src.mkdir()
     for name in ("13_32.bvh", "12_01.bvh"):
         shutil.copy(DATA / name, src / name)
+    assert run_module("--out", str(out), "--plots", str(src)).returncode == 0
+    assert {r["status"] for r in rows(out).values()} == {"ok"} and (out / "12_01.png").exists()
+
+    def statuses(*extra: str) -> dict[str, str]:
+        proc = run_module("--out", str(out), *extra, str(src))
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        return {k: r["status"] for k, r in rows(out).items()}
+
+    assert statuses("--plots") == {"12_01": "skipped", "13_32": "skipped"}
+    assert statuses("--plots", "--cutoff-hz", "5") == {"12_01": "ok", "13_32": "ok"}  # a setting changed
+    assert (out / "12_01.png").exists()
+    assert statuses("--cutoff-hz", "5") == {"12_01": "ok", "13_32": "ok"}  # --plots dropped: the PNGs go
+    assert not (out / "12_01.png").exists()
+    assert statuses("--cutoff-hz", "5", "--split") == {"12_01": "ok", "13_32": "ok"}
+    # same size and modification time, other content: the hash tells
+    path = src / "12_01.bvh"
+    st = path.stat()
+    text = path.read_text()
+    path.write_text(text.replace("0.0083333", "0.0083334", 1))
+    os.utime(path, ns=(st.st_atime_ns, st.st_mtime_ns))
+    assert statuses("--cutoff-hz", "5", "--split") == {"12_01": "ok", "13_32": "skipped"}
+    (out / "13_32.blend").write_bytes(b"")  # an output that is not whole
+    (out / "12_01.json").write_text((out / "12_01.json").read_text()[:100])  # a truncated JSON
+    assert statuses("--cutoff-hz", "5", "--split") == {"12_01": "ok", "13_32": "ok"}
+    assert statuses("--cutoff-hz", "5", "--split", "--force") == {"12_01": "ok", "13_32": "ok"}
+
+
+def test_names_do_not_depend_on_the_order_of_the_inputs_and_files_run_once(tmp_path) -> None:
+    for folder in ("a", "b"):
+        (tmp_path / folder).mkdir()
+    shutil.copy(DATA / "13_32.bvh", tmp_path / "a" / "take.bvh")
+    shutil.copy(DATA / "12_01.bvh", tmp_path / "b" / "take.bvh")
     out = tmp_path / "out"
-    assert run_module("--out", str(out), str(src)).returncode == 0
-    assert {r["status"] for r in rows(out).values()} == {"ok"}
-    again = run_module("--out", str(out), str(src))
+    a, b = str(tmp_path / "a"), str(tmp_path / "b")
+    first = run_module("--out", str(out), a, b, a + "/take.bvh")
+    assert first.returncode == 0, first.stderr
+    assert {k: r["status"] for k, r in rows(out).items()} == {"a/take": "ok", "b/take": "ok"}
+    again = run_module("--out", str(out), b, a)
+    assert {k: r["status"] for k, r in rows(out).items()} == {"a/take": "skipped", "b/take": "skipped"}
+    assert strict(out / "a/take.json")["frames"] == 337 and strict(out / "b/take.json")["frames"] == 524
     assert again.returncode == 0
-    assert {r["status"] for r in rows(out).values()} == {"skipped"}
-    later = (out / "12_01.json").stat().st_mtime + 10
-    os.utime(src / "12_01.bvh", (later, later))
-    run_module("--out", str(out), str(src))
-    assert {k: r["status"] for k, r in rows(out).items()} == {"12_01": "ok", "13_32": "skipped"}
-    run_module("--force", "--out", str(out), str(src))
-    assert {r["status"] for r in rows(out).values()} == {"ok"}
+    # a later run over other takes adds them to the summary, which keeps the earlier ones
+    assert run_module("--out", str(out), str(DATA / "13_32.bvh")).returncode == 0
+    assert set(rows(out)) == {"a/take", "b/take", "13_32"}
 
 
-def test_blender_style_invocation_with_split_and_options(tmp_path) -> None:
+def test_a_crashed_or_stuck_worker_costs_only_its_take(tmp_path) -> None:
+    src = tmp_path / "in"
+    src.mkdir()
+    for name in ("13_32.bvh", "12_01.bvh", "10_01.bvh", "01_01.bvh"):
+        shutil.copy(DATA / name, src / name)
+    env = {**os.environ, "MOCAPSEG_BATCH_TEST_CRASH": "12_01"}
+    proc = run_module("--out", str(tmp_path / "out"), "--jobs", "1", str(src), env=env)
+    table = rows(tmp_path / "out")
+    assert proc.returncode == 1
+    assert table["12_01"]["status"] == "failed" and "killed by signal 9" in table["12_01"]["error"]
+    assert {table[k]["status"] for k in ("13_32", "10_01", "01_01")} == {"ok"}  # a new worker took over
+    proc = run_module("--out", str(tmp_path / "slow"), "--jobs", "1", "--timeout", "0.5", str(src / "01_01.bvh"))
+    assert proc.returncode == 1 and "timed out after 0.5 s" in rows(tmp_path / "slow")["01_01"]["error"]
+
+
+@pytest.mark.parametrize(
+    ("extra", "message"),
+    [
+        (["--nla"], "--nla lays out the primitives of --split"),
+        (["--export", "gltf"], "--export writes one clip per primitive action: add --split"),
+        (["--bones", "SELECTED"], "a batch has no bone selection"),
+        (["--fps", "nan"], "--fps must be 0"),
+        (["--fps", "-30"], "--fps must be 0"),
+        (["--merge-angle", "200"], "merge_angle must lie between 0 and 180"),
+        (["--marker-prefix", ""], "--marker-prefix must not be empty"),
+        (["--name-template", "{shot}"], "is not valid"),
+    ],
+)
+def test_bad_options_are_one_error_before_any_work(tmp_path, extra: list[str], message: str) -> None:
+    proc = run_module("--out", str(tmp_path / "o"), *extra, str(DATA / "13_32.bvh"))
+    assert proc.returncode == 2 and message in proc.stderr, proc.stderr
+    assert not (tmp_path / "o").exists() or not any((tmp_path / "o").iterdir())
+
+
+def test_an_out_that_is_a_file_or_nothing_to_do_is_a_usage_error(tmp_path) -> None:
+    (tmp_path / "file").write_text("x")
+    proc = run_module("--out", str(tmp_path / "file"), str(DATA / "13_32.bvh"))
+    assert proc.returncode == 2 and "is a file, not a folder" in proc.stderr
+    # a folder that cannot be made (tests run as root, for whom no folder is read-only: this is the same error)
+    proc = run_module("--out", str(tmp_path / "file" / "sub"), str(DATA / "13_32.bvh"))
+    assert proc.returncode == 2 and "cannot be written: Not a directory" in proc.stderr
+    proc = run_module("--out", str(tmp_path / "o"), str(tmp_path / "nothing"))
+    assert proc.returncode == 1 and "No such file" in rows(tmp_path / "o")["nothing"]["error"]
+    (tmp_path / "none").mkdir()
+    proc = run_module("--out", str(tmp_path / "o2"), str(tmp_path / "none"))
+    assert proc.returncode == 2 and "no BVH files" in proc.stderr
+
+
+def test_blender_style_invocation_with_split_gltf_and_fbx_clips(tmp_path) -> None:
     """Run the file as __main__ with Blender's argv, as ``blender --background --python SCRIPT -- ARGS`` does."""
     out = tmp_path / "out"
-    argv = [
-        "blender",
-        "--background",
-        "--python",
-        str(SCRIPT),
-        "--",
-        "--out",
-        str(out),
-        "--split",
-        "--nla",
-        "--method",
-        "velocity",
-        "--cutoff-hz",
-        "4",
-        str(DATA / "13_32.bvh"),
-    ]
+    argv = ["blender", "--background", "--python", str(SCRIPT), "--", "--out", str(out), "--split", "--method",
+            "velocity", "--export", "gltf", "--export", "fbx", str(DATA / "13_32.bvh")]  # fmt: skip
     code = (
         "import runpy, sys, bpy\n"
         f"sys.argv = {argv!r}\n"
@@ -138,9 +233,32 @@ def test_blender_style_invocation_with_split_and_options(tmp_path) -> None:
     )
     proc = subprocess.run([sys.executable, "-c", code], cwd=tmp_path, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-2000:]
-    data = json.loads((out / "13_32.json").read_text())
-    assert data["parameters"]["method"] == "velocity" and data["parameters"]["cutoff_hz"] == 4.0
-    assert len(data["actions"]) == len(data["boundaries"]["frames"]) + 1
+    data = strict(out / "13_32.json")
+    assert data["parameters"]["method"] == "velocity"
+    primitives = data["actions"]
+    assert len(primitives) == len(data["boundaries"]["frames"]) + 1
+    lengths = {name: (b - a) / data["fps"] for name, (a, b) in zip(primitives, data["segments"])}
+    # a plain JSON parse of the glTF: one animation per primitive, named like it, as long as it
+    gltf = strict(out / "13_32.gltf")
+    assert sorted(a["name"] for a in gltf["animations"]) == sorted(primitives)
+    for animation in gltf["animations"]:
+        times = [gltf["accessors"][s["input"]] for s in animation["samplers"]]
+        duration = max(t["max"][0] for t in times) - min(t["min"][0] for t in times)
+        assert duration == pytest.approx(lengths[animation["name"]], abs=1.5 / data["fps"])
+    assert (out / "13_32.fbx").read_bytes().startswith(b"Kaydara FBX Binary")
+    # and Blender's own glTF importer reads the same clips back
+    check = (
+        "import bpy\n"
+        "bpy.ops.wm.read_factory_settings(use_empty=True)\n"
+        f"bpy.ops.import_scene.gltf(filepath={str(out / '13_32.gltf')!r})\n"
+        "fps = bpy.context.scene.render.fps / bpy.context.scene.render.fps_base\n"
+        "print({a.name: (a.frame_range[1] - a.frame_range[0]) / fps for a in bpy.data.actions})\n"
+    )
+    proc = subprocess.run([sys.executable, "-c", check], capture_output=True, text=True)
+    imported = eval(proc.stdout.strip().splitlines()[-1])
+    assert sorted(imported) == sorted(primitives)
+    for name, seconds in imported.items():
+        assert seconds == pytest.approx(lengths[name], abs=1.5 / data["fps"])
 
 
 def test_options_are_the_settings_fields_with_their_defaults() -> None:
@@ -153,14 +271,4 @@ def test_options_are_the_settings_fields_with_their_defaults() -> None:
         flag = "--" + name.replace("_", "-")
         assert flag in help_text
         assert f"(default: {core.settings.describe(name)['default']})" in help_text
-
-
-def test_bad_settings_are_one_error_before_any_work(tmp_path) -> None:
-    proc = run_module("--out", str(tmp_path / "o"), "--merge-angle", "200", str(DATA / "13_32.bvh"))
-    assert proc.returncode == 2 and "merge_angle must lie between 0 and 180" in proc.stderr
-    assert not (tmp_path / "o").exists()
-
-
-def test_nothing_to_do_is_an_error(tmp_path) -> None:
-    proc = run_module("--out", str(tmp_path / "o"), str(tmp_path))
-    assert proc.returncode == 2 and "no BVH files" in proc.stderr
+    assert "Exit status: 0" in help_text

@@ -19,11 +19,12 @@ def blocks(section: str, language: str) -> list[str]:
 
 
 def test_the_api_snippet_runs_after_the_install_command(extension_zip, tmp_path) -> None:
-    install = next(b for b in blocks("Python API", "sh") if "package_install_files" in b).strip()
+    install = next(b for b in blocks("Python API", "sh") if "install_zip.py" in b).strip()
     snippet = next(b for b in blocks("Python API", "python") if "api.segment" in b)
     (tmp_path / "dist").mkdir()
     shutil.copy(extension_zip, tmp_path / "dist" / extension_zip.name)
     env = {**os.environ, "BLENDER_USER_RESOURCES": str(tmp_path / "user")}
+    shutil.copytree(ROOT / "tools", tmp_path / "tools")  # the README's paths are relative to the checkout
     command = install.replace(".venvs/dev/bin/python", sys.executable, 1)
     proc = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True)
     assert proc.returncode == 0, proc.stderr[-2000:]
@@ -35,5 +36,6 @@ def test_the_api_snippet_runs_after_the_install_command(extension_zip, tmp_path)
     proc = subprocess.run([sys.executable, "-c", take + snippet + check], cwd=tmp_path, env=env,
                           capture_output=True, text=True)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-2000:]
+    shutil.rmtree(tmp_path / "user")  # the installed extension and its scipy: hundreds of MB
     made, fine, coarse = (int(x) for x in re.findall(r"made (\d+) from (\d+) and (\d+)", proc.stdout)[0])
     assert made == coarse + 1 and 0 < coarse < fine

@@ -138,10 +138,12 @@ def main() -> None:
     args = ap.parse_args()
     print("core.segment on a CMU-sized take, HCC fast vs naive (median of runs):")
     print(pipeline_table(args.repeats))
+    print("targets: 6250 x 93 (euler) segment <= 100 ms and speed-up >= 30x")
     print()
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
     print("core.hcc.levels alone (the whole hierarchy), smooth 8-D trajectories:")
     print(scaling_table(sizes, max(3, args.repeats // 2)))
+    print("targets: 10^5 rows <= 4 s; peak memory growing linearly (O(n k))")
 
 
 if __name__ == "__main__":

@@ -210,9 +210,23 @@ def test_an_out_that_is_a_file_or_nothing_to_do_is_a_usage_error(tmp_path) -> No
     (tmp_path / "file").write_text("x")
     proc = run_module("--out", str(tmp_path / "file"), str(DATA / "13_32.bvh"))
     assert proc.returncode == 2 and "is a file, not a folder" in proc.stderr
-    # a folder that cannot be made (tests run as root, for whom no folder is read-only: this is the same error)
+    # a folder that cannot be made
     proc = run_module("--out", str(tmp_path / "file" / "sub"), str(DATA / "13_32.bvh"))
     assert proc.returncode == 2 and "cannot be written: Not a directory" in proc.stderr
+
+
+def test_a_read_only_out_is_a_usage_error(tmp_path) -> None:
+    """Read-only even for root, as the tests run: the immutable attribute."""
+    locked = tmp_path / "locked"
+    locked.mkdir()
+    if subprocess.run(["chattr", "+i", str(locked)], capture_output=True).returncode != 0:
+        pytest.skip("this file system cannot make a folder immutable (chattr +i)")
+    try:
+        proc = run_module("--out", str(locked), str(DATA / "13_32.bvh"))
+    finally:
+        subprocess.run(["chattr", "-i", str(locked)], check=True)
+    assert proc.returncode == 2 and f"--out {locked} cannot be written" in proc.stderr, proc.stderr
+    assert not any(locked.iterdir())
     proc = run_module("--out", str(tmp_path / "o"), str(tmp_path / "nothing"))
     assert proc.returncode == 1 and "No such file" in rows(tmp_path / "o")["nothing"]["error"]
     (tmp_path / "none").mkdir()

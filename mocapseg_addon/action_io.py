@@ -8,7 +8,7 @@ helpers here, so that difference lives in one file.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import bpy
@@ -51,21 +51,6 @@ def assigned_fcurves(obj: bpy.types.Object) -> Sequence[bpy.types.FCurve]:
     return ()
 
 
-def new_action(name: str, obj: bpy.types.Object) -> tuple[bpy.types.Action, object, object]:
-    """A new action with a fake user, a slot for ``obj`` and a place for F-curves.
-
-    Returns ``(action, slot, channels)``: ``channels`` has ``fcurves`` and
-    ``groups`` (the action itself before 4.4, where ``slot`` is None).
-    """
-    action = bpy.data.actions.new(name)
-    action.use_fake_user = True
-    if not SLOTTED:
-        return action, None, action
-    slot = action.slots.new(id_type="OBJECT", name=obj.name)
-    strip = action.layers.new("Layer").strips.new(type="KEYFRAME")
-    return action, slot, strip.channelbags.new(slot)
-
-
 def assign(obj: bpy.types.Object, action: bpy.types.Action, slot: object) -> None:
     """Assign ``action`` to ``obj``, with its slot where slots exist."""
     if obj.animation_data is None:
@@ -102,96 +87,137 @@ def sample(fcurve: bpy.types.FCurve, frames: np.ndarray) -> np.ndarray:
     return np.fromiter((evaluate(f) for f in frames.tolist()), dtype=np.float64, count=len(frames))
 
 
-@dataclass
-class KeyBlock:
-    """All keyframes of one F-curve as arrays, for fast slicing into new curves."""
+def all_fcurves(action: bpy.types.Action) -> list[bpy.types.FCurve]:
+    """Every F-curve of ``action``, of every slot, in a fixed order (a copy of it lists its curves alike)."""
+    if not SLOTTED:
+        return list(action.fcurves)
+    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
 
-    data_path: str
-    index: int
-    group: str
-    co: np.ndarray  # keys x 2
-    left: np.ndarray  # keys x 2, handle_left
-    right: np.ndarray  # keys x 2, handle_right
-    interpolation: np.ndarray
-    handle_left_type: np.ndarray
-    handle_right_type: np.ndarray
-    extrapolation: str
-    source: bpy.types.FCurve
+
+#: per-key attributes, with how many values each holds; read and written whole, so a trimmed copy keeps them
+KEY_ATTRIBUTES = {
+    "co": 2, "handle_left": 2, "handle_right": 2, "interpolation": 1, "handle_left_type": 1,
+    "handle_right_type": 1, "easing": 1, "amplitude": 1, "back": 1, "period": 1, "type": 1,
+}  # fmt: skip
+FLOAT_ATTRIBUTES = {"co", "handle_left", "handle_right", "amplitude", "back", "period"}
+
+
+@dataclass
+class Keys:
+    """Every attribute of every key of one F-curve, as arrays (floats as Blender stores them, float32)."""
+
+    values: dict[str, np.ndarray]
 
     @classmethod
-    def read(cls, fcurve: bpy.types.FCurve) -> KeyBlock:
-        keys = fcurve.keyframe_points
-        n = len(keys)
+    def read(cls, fcurve: bpy.types.FCurve) -> Keys:
+        points = fcurve.keyframe_points
+        n = len(points)
+        values = {}
+        for attr, width in KEY_ATTRIBUTES.items():
+            out = np.empty(n * width, dtype=np.float32 if attr in FLOAT_ATTRIBUTES else np.int32)
+            points.foreach_get(attr, out)
+            values[attr] = out.reshape(n, width) if width > 1 else out
+        return cls(values)
 
-        def floats(attr: str) -> np.ndarray:
-            out = np.empty(2 * n)
-            keys.foreach_get(attr, out)
-            return out.reshape(-1, 2)
-
-        def ints(attr: str) -> np.ndarray:
-            out = np.empty(n, dtype=np.int32)
-            keys.foreach_get(attr, out)
-            return out
-
-        return cls(
-            fcurve.data_path,
-            fcurve.array_index,
-            fcurve.group.name if fcurve.group else "",
-            floats("co"),
-            floats("handle_left"),
-            floats("handle_right"),
-            ints("interpolation"),
-            ints("handle_left_type"),
-            ints("handle_right_type"),
-            fcurve.extrapolation,
-            fcurve,
-        )
+    def __len__(self) -> int:
+        return len(self.values["co"])
 
 
-def write_keys(channels: object, block: KeyBlock, first: int, last: int, shift: float) -> None:
-    """Copy ``block``'s keys inside ``[first, last]`` into a new F-curve of ``channels``, shifted by ``shift``.
+def cut_values(fcurve: bpy.types.FCurve, frames: list[int]) -> list[float]:
+    """The curve's own value (its keys, without modifiers) at each of ``frames``."""
+    modifiers = [(m, m.mute) for m in fcurve.modifiers]
+    for m, _ in modifiers:
+        m.mute = True
+    try:
+        return [fcurve.evaluate(f) for f in frames]
+    finally:
+        for m, mute in modifiers:
+            m.mute = mute
 
-    Where the source has no key exactly at ``first`` or ``last``, a key with the
-    source's evaluated value is added there, so the piece starts and ends on
-    the source's pose.
+
+FREE = 0  # Keyframe.handle_*_type
+
+
+def _bezier_split(p0, p1, p2, p3, frame: float):
+    """Where the Bezier segment p0..p3 (Blender's handle correction applied) crosses ``frame``, split there.
+
+    Returns the new key's point and handles and the two outer handles as they
+    become: (point, left, right, p0_right, p3_left), so both halves trace
+    exactly the segment they came from.
     """
-    times = block.co[:, 0]  # sorted, as Blender keeps them
-    lo, hi = np.searchsorted(times, first, "left"), np.searchsorted(times, last, "right")
-    co, left, right = block.co[lo:hi], block.left[lo:hi], block.right[lo:hi]
-    interp = block.interpolation[lo:hi]
-    lt, rt = block.handle_left_type[lo:hi], block.handle_right_type[lo:hi]
-    starts_on_key = len(co) and co[0, 0] == first
-    ends_on_key = len(co) and co[-1, 0] == last
+    p0, p1, p2, p3 = (np.asarray(p, dtype=np.float64) for p in (p0, p1, p2, p3))
+    reach = (p1[0] - p0[0]) + (p3[0] - p2[0])
+    if reach > p3[0] - p0[0] > 0:  # as Blender's evaluation does, shorten handles that overshoot in time
+        scale = (p3[0] - p0[0]) / reach
+        p1, p2 = p0 + (p1 - p0) * scale, p3 + (p2 - p3) * scale
 
-    def with_key(position: int, frame: int) -> None:
-        nonlocal co, left, right, interp, lt, rt
-        point = np.array([[frame, block.source.evaluate(frame)]])
-        co, left, right = (np.insert(a, position, point, axis=0) for a in (co, left, right))
-        interp = np.insert(interp, position, interp[0] if len(interp) else BEZIER)
-        lt, rt = np.insert(lt, position, AUTO_CLAMPED), np.insert(rt, position, AUTO_CLAMPED)
+    def x(t: float) -> float:
+        u = 1 - t
+        return u**3 * p0[0] + 3 * u * u * t * p1[0] + 3 * u * t * t * p2[0] + t**3 * p3[0]
 
-    if not starts_on_key:
-        with_key(0, first)
-    if not ends_on_key:
-        with_key(len(co), last)
-    offset = np.array([shift, 0.0])
-    fc = channels.fcurves.new(block.data_path, index=block.index)
-    if block.group:
-        group = channels.groups.get(block.group) or channels.groups.new(block.group)
-        fc.group = group
-    points = fc.keyframe_points
-    points.add(len(co))
-    points.foreach_set("co", (co + offset).ravel())
-    points.foreach_set("handle_left", (left + offset).ravel())
-    points.foreach_set("handle_right", (right + offset).ravel())
-    points.foreach_set("interpolation", interp)
-    points.foreach_set("handle_left_type", lt)
-    points.foreach_set("handle_right_type", rt)
-    if fc.extrapolation != block.extrapolation:
-        fc.extrapolation = block.extrapolation
-    fc.update()
+    lo, hi = 0.0, 1.0
+    for _ in range(60):  # x(t) rises through the segment
+        mid = (lo + hi) / 2
+        lo, hi = (mid, hi) if x(mid) < frame else (lo, mid)
+    t = (lo + hi) / 2
+    a, b, c = p0 + (p1 - p0) * t, p1 + (p2 - p1) * t, p2 + (p3 - p2) * t
+    d, e = a + (b - a) * t, b + (c - b) * t
+    return d + (e - d) * t, d, e, a, c
 
 
-def key_blocks(fcurves: Iterable[bpy.types.FCurve]) -> list[KeyBlock]:
-    """Every F-curve with keys, read once."""
-    return [KeyBlock.read(fc) for fc in fcurves if len(fc.keyframe_points)]
+def _with_cut(keys: dict, frame: int, value: float) -> dict:
+    """``keys`` (arrays of one curve, in time order) with a key at ``frame``, unless one is there.
+
+    Inside a Bezier segment the segment is split where it crosses the frame
+    (its two outer handles shortened accordingly, made free), so the curve
+    keeps its exact shape; elsewhere (linear, constant, beyond the keys) the
+    key takes the curve's value there.
+    """
+    times = keys["co"][:, 0]
+    after = int(np.searchsorted(times, frame, "left"))
+    n = len(times)
+    if after < n and times[after] == frame:
+        return keys
+    before = after - 1
+    like = before if before >= 0 else after
+    new = {attr: v[like].copy() for attr, v in keys.items()}
+    point = np.array([frame, value], dtype=np.float32)
+    new["co"], new["handle_left"], new["handle_right"] = point, point.copy(), point.copy()
+    new["handle_left_type"] = new["handle_right_type"] = np.int32(FREE)
+    if 0 <= before and after < n and keys["interpolation"][before] == BEZIER:
+        co, left, right = keys["co"], keys["handle_left"], keys["handle_right"]
+        at, new_left, new_right, outer_right, outer_left = _bezier_split(co[before], right[before], left[after],
+                                                                         co[after], frame)  # fmt: skip
+        new["co"] = np.array([frame, at[1]], dtype=np.float32)
+        new["handle_left"], new["handle_right"] = new_left.astype(np.float32), new_right.astype(np.float32)
+        new["interpolation"] = np.int32(BEZIER)
+        right[before], keys["handle_right_type"][before] = outer_right, FREE
+        left[after], keys["handle_left_type"][after] = outer_left, FREE
+    return {attr: np.insert(v, after, new[attr], axis=0) for attr, v in keys.items()}
+
+
+def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shift: float,
+                ends: tuple[float, float]) -> None:  # fmt: skip
+    """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]``, moved by ``shift`` frames.
+
+    Every attribute of the kept keys is written as it was, and no handle is
+    recalculated, so the piece plays exactly as the source over its frames.
+    Where no key sits on ``first`` or ``last`` one is added there
+    (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
+    """
+    whole = keys.values
+    times = whole["co"][:, 0]
+    lo, hi = int(np.searchsorted(times, first, "left")), int(np.searchsorted(times, last, "right"))
+    around = slice(max(lo - 1, 0), min(hi + 1, len(times)))  # the keys inside and one beyond each end
+    part = {attr: v[around].copy() for attr, v in whole.items()}
+    part = _with_cut(_with_cut(part, first, ends[0]), last, ends[1])
+    inside = (part["co"][:, 0] >= first) & (part["co"][:, 0] <= last)
+    part = {attr: v[inside] for attr, v in part.items()}
+    offset = np.array([shift, 0], dtype=np.float32)
+    for attr in ("co", "handle_left", "handle_right"):
+        part[attr] = part[attr] + offset
+    points = fcurve.keyframe_points
+    points.clear()
+    points.add(len(part["co"]))
+    for attr, v in part.items():
+        points.foreach_set(attr, np.ascontiguousarray(v).ravel())

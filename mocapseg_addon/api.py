@@ -12,7 +12,6 @@ meant for the user, before changing anything.
 from __future__ import annotations
 
 import dataclasses
-import itertools
 import math
 import time
 from collections.abc import Callable, Sequence
@@ -20,13 +19,14 @@ from collections.abc import Callable, Sequence
 import bpy
 
 from .. import core
-from . import action_io, pose_features
+from . import markers, pose_features
+from . import split as split_module
 from .action_io import ActionError
 
 __all__ = ["ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "split", "write_markers"]
 
-#: scene property mapping the name of every marker this add-on made to its frame
-MARKER_RECORD = "mocapseg_markers"
+#: the scene property recording every marker this add-on made, and for which take
+MARKER_RECORD = markers.RECORD
 
 
 def scene_fps(scene: bpy.types.Scene) -> float:
@@ -70,55 +70,37 @@ def segment(
     return dataclasses.replace(seg, first_frame=take.first_frame, timings=timings)
 
 
-def _record(scene: bpy.types.Scene) -> set[tuple[str, int]]:
-    return {(str(name), int(frame)) for name, frame in scene.get(MARKER_RECORD, {}).items()}
-
-
-def clear_markers(scene: bpy.types.Scene) -> int:
-    """Remove the markers this add-on made (same name and frame as when made); return how many.
+def clear_markers(scene: bpy.types.Scene, obj: bpy.types.Object | None = None) -> int:
+    """Remove the markers this add-on made (for ``obj``'s take only, when given); return how many.
 
     A marker the user renamed or moved is theirs now and stays.
     """
-    ours = _record(scene)
-    doomed = [m for m in scene.timeline_markers if (m.name, m.frame) in ours]
-    for marker in doomed:
-        scene.timeline_markers.remove(marker)
-    if MARKER_RECORD in scene:
-        del scene[MARKER_RECORD]
-    return len(doomed)
+    return markers.clear(scene, markers.take_of(obj) if obj is not None else None)
 
 
 def write_markers(
-    scene: bpy.types.Scene, segmentation: core.Segmentation, prefix: str = "prim_"
+    scene: bpy.types.Scene, segmentation: core.Segmentation, prefix: str = "prim_", obj: bpy.types.Object | None = None
 ) -> list[bpy.types.TimelineMarker]:
-    """Replace this add-on's markers with one per boundary, named ``prefix`` + number."""
-    wanted = {f"{prefix}{i:03d}": int(f) for i, f in enumerate(segmentation.boundary_frames.tolist(), start=1)}
-    clear_markers(scene)
-    made = [scene.timeline_markers.new(name, frame=frame) for name, frame in wanted.items()]
-    scene[MARKER_RECORD] = wanted
-    return made
+    """Replace the markers of ``obj``'s take (default: the active object's) with one per boundary.
+
+    Named ``prefix`` + number; other takes' markers and the user's own stay.
+    """
+    obj = obj if obj is not None else bpy.context.active_object
+    return markers.write(scene, segmentation.boundary_frames.tolist(), prefix, markers.take_of(obj))
 
 
-def marker_boundaries(
-    scene: bpy.types.Scene, obj: bpy.types.Object, prefix: str = "prim_"
-) -> list[int]:
-    """Frames of the markers named with ``prefix`` strictly inside ``obj``'s action range, sorted.
+def marker_boundaries(scene: bpy.types.Scene, obj: bpy.types.Object, prefix: str = "prim_") -> list[int]:
+    """Frames Split cuts ``obj``'s take at: its own markers and the user's ``prefix`` ones inside its range, sorted.
 
     Includes markers the user added or moved, so a split follows the
-    animator's corrections.
+    animator's corrections; markers made for another take are not used, and
+    when only such markers lie in the range this is an error naming that take.
     """
     action = obj.animation_data.action if obj and obj.animation_data else None
     if action is None:
         raise ActionError("no action to split")
-    first, last = action_io.frame_range(action)
-    return sorted({m.frame for m in scene.timeline_markers if m.name.startswith(prefix) and first < m.frame < last})
-
-
-def _names(template: str, action: str, pieces: Sequence[tuple[int, int]]) -> list[str]:
-    try:
-        return [template.format(action=action, index=i, start=a, end=b) for i, (a, b) in enumerate(pieces, start=1)]
-    except (KeyError, IndexError, ValueError) as exc:
-        raise ActionError(f"action name template {template!r} is not valid: {exc}") from None
+    first, last = pose_features.rotation_range(pose_features.rotation_curves(obj), action.name)
+    return markers.cuts(scene, markers.take_of(obj), prefix, first, last)
 
 
 def split(
@@ -129,45 +111,20 @@ def split(
     start_at_one: bool = False,
     nla: bool = False,
     progress: Callable[[int, int], None] | None = None,
-) -> list[bpy.types.Action]:
+) -> split_module.Primitives:
     """One new action per primitive of ``obj``'s action, cut at ``boundaries`` (frames or a Segmentation).
 
-    Consecutive primitives share their boundary frame, so together they cover
-    the take without gaps.  Each action has a fake user and a slot for
-    ``obj``; with ``nla`` they are also laid out as strips of a new NLA track
-    at their original frames.  The source action is left as it is.
-    ``progress(done, total)`` is called after each primitive.
+    Each primitive is a copy of the source trimmed to its frames (modifiers,
+    mute, groups, easing, keyframe types and slots come along), with a fake
+    user; consecutive primitives share their boundary frame.  With ``nla``
+    they are also laid out as strips of one NLA track at their original
+    frames.  Running it again on the same source replaces what it made
+    before.  The result's ``shortened`` says whether the source's name was
+    shortened for the names to fit.  ``progress(done, total)`` follows each
+    primitive.
     """
-    fcurves = action_io.assigned_fcurves(obj)
-    source = obj.animation_data.action
-    first, last = action_io.frame_range(source)
+    # the frames segmented: what the bones' rotation curves span (a stray key elsewhere does not stretch it)
+    first, last = pose_features.rotation_range(pose_features.rotation_curves(obj), obj.animation_data.action.name)
     frames = boundaries.boundary_frames.tolist() if isinstance(boundaries, core.Segmentation) else list(boundaries)
-    cuts = sorted({int(f) for f in frames if first < f < last})
-    edges = [first, *cuts, last]
-    pieces = list(itertools.pairwise(edges))
-    names = _names(name_template, source.name, pieces)
-    blocks = action_io.key_blocks(fcurves)
-    if not blocks:
-        raise ActionError(f"action '{source.name}' has no keyframes to split")
-    made = []
-    for name, (a, b) in zip(names, pieces):
-        action, slot, channels = action_io.new_action(name, obj)
-        shift = 1 - a if start_at_one else 0
-        for block in blocks:
-            action_io.write_keys(channels, block, a, b, shift)
-        made.append((action, slot, a))
-        if progress:
-            progress(len(made), len(pieces))
-    if nla:
-        _lay_out_nla(obj, source.name, made)
-    return [action for action, _, _ in made]
-
-
-def _lay_out_nla(obj: bpy.types.Object, source_name: str, made: list[tuple[bpy.types.Action, object, int]]) -> None:
-    """One track, a strip per primitive at its original frames."""
-    track = obj.animation_data.nla_tracks.new()
-    track.name = f"{source_name} primitives"
-    for action, slot, start in made:
-        strip = track.strips.new(action.name, int(start), action)
-        if slot is not None and hasattr(strip, "action_slot"):
-            strip.action_slot = slot
+    return split_module.split(obj, frames, first=first, last=last, name_template=name_template,
+                              start_at_one=start_at_one, nla=nla, progress=progress)  # fmt: skip

@@ -68,7 +68,7 @@ def regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> N
     if seg is None:
         return
     seg = seg.at(merge_angle=settings.merge_angle, min_length=settings.min_length)
-    api.write_markers(context.scene, seg, group.marker_prefix)
+    api.write_markers(context.scene, seg, group.marker_prefix, obj)
     remember(obj, seg, settings, reading, context.scene)
     show(context, obj, seg)
 

@@ -4,7 +4,7 @@ import bpy
 
 from .. import core
 from . import api, live
-from .action_io import ActionError, frame_range
+from .action_io import ActionError, all_fcurves, frame_range
 from .properties import MARKER_PREFIX, READ_NAMES, DetectionProperties, GranularityProperties, OutputProperties
 
 
@@ -16,6 +16,8 @@ def problem(context: bpy.types.Context) -> str | None:
     action = obj.animation_data.action if obj.animation_data else None
     if action is None:
         return f"'{obj.name}' has no action to segment"
+    if not any(len(fc.keyframe_points) for fc in all_fcurves(action)):
+        return f"Action '{action.name}' has no keyframes"
     first, last = frame_range(action)
     if last - first + 1 < 3:
         return f"Action '{action.name}' is too short ({last - first + 1} frames; 3 needed)"
@@ -75,7 +77,11 @@ class MOCAPSEG_OT_detect_boundaries(
         except ActionError as exc:
             self.report({"ERROR"}, str(exc))
             return {"CANCELLED"}
-        api.write_markers(context.scene, seg, self.value(context, "marker_prefix"))
+        try:
+            api.write_markers(context.scene, seg, self.value(context, "marker_prefix"), context.active_object)
+        except ActionError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
         live.show(context, context.active_object, seg)
         self.report({"INFO"}, summary(seg))
         return {"FINISHED"}
@@ -128,7 +134,8 @@ class MOCAPSEG_OT_split_action(
             live.show(context, obj, seg, len(actions))
         elif context.window_manager.mocapseg_result.armature == obj.name:
             context.window_manager.mocapseg_result.actions = len(actions)
-        self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'")
+        note = " (the source's name shortened to fit Blender's name limit)" if actions.shortened else ""
+        self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'{note}")
         return {"FINISHED"}
 
 

@@ -9,7 +9,7 @@ import bpy
 import numpy as np
 
 from ..core import features as core_features
-from .action_io import ActionError, assigned_fcurves, frame_range, sample
+from .action_io import ActionError, assigned_fcurves, sample
 
 #: the property each rotation mode keys, and how many channels it has
 ROTATION_PATHS = {
@@ -42,6 +42,46 @@ def _bone_curves(fcurves) -> dict[tuple[str, str], dict[int, bpy.types.FCurve]]:
     return out
 
 
+#: the longest take read (frames); a range beyond it is a stray key, not motion
+MAX_FRAMES = 1_000_000
+
+
+def rotation_range(fcurves: list[bpy.types.FCurve], action: str) -> tuple[int, int]:
+    """The whole frames the rotation curves' keys span: what is segmented.
+
+    Keys on other curves (a stray location key far away) do not stretch it;
+    a span beyond :data:`MAX_FRAMES` is refused, naming the curve that reaches furthest.
+    """
+    if not fcurves:
+        raise ActionError(f"action '{action}' has no rotation curves for the chosen bones")
+    keyed = [fc for fc in fcurves if len(fc.keyframe_points)]
+    if not keyed:
+        raise ActionError(f"action '{action}' has no keyframes on its rotation curves")
+    start, first_fc = min(((fc.keyframe_points[0].co[0], fc) for fc in keyed), key=lambda x: x[0])
+    end, last_fc = max(((fc.keyframe_points[-1].co[0], fc) for fc in keyed), key=lambda x: x[0])
+    first, last = round(start), round(end)
+    if last - first + 1 < 3:
+        raise ActionError(f"action '{action}' is too short ({last - first + 1} frames; 3 needed)")
+    if last - first + 1 > MAX_FRAMES:
+        far, frame = (first_fc, start) if abs(start) > abs(end) else (last_fc, end)
+        raise ActionError(
+            f"the rotation keys of '{action}' span {last - first + 1:,} frames (more than {MAX_FRAMES:,}): "
+            f"curve {far.data_path}[{far.array_index}] has a key at frame {round(frame):,}"
+        )
+    return first, last
+
+
+def rotation_curves(obj: bpy.types.Object) -> list[bpy.types.FCurve]:
+    """Every bone's rotation curves, each in its bone's own rotation mode."""
+    curves = _bone_curves(assigned_fcurves(obj))
+    return [
+        fc
+        for pb in obj.pose.bones
+        if pb.rotation_mode in ROTATION_PATHS
+        for fc in curves.get((pb.name, ROTATION_PATHS[pb.rotation_mode][0]), {}).values()
+    ]
+
+
 def is_selected(pb: bpy.types.PoseBone) -> bool:
     """Bone selection: on the pose bone from Blender 5.0, on its armature bone before."""
     return pb.select if hasattr(pb, "select") else pb.bone.select
@@ -61,7 +101,7 @@ def read(
     representation: str = "quaternion",
     include_root_location: bool = False,
 ) -> Take:
-    """Sample every animated bone rotation of ``obj``'s action at each frame of its range.
+    """Sample every animated bone rotation of ``obj``'s action at each frame its rotation curves span.
 
     ``bones`` is ``"ALL"`` or ``"SELECTED"`` (selected pose bones).  Each bone is
     read in its own ``rotation_mode``; a bone whose mode has no curves is not
@@ -72,27 +112,27 @@ def read(
         raise ActionError(
             "select an armature: the active object is " + ("nothing" if obj is None else f"a {obj.type.lower()}")
         )
-    fcurves = assigned_fcurves(obj)
-    action = obj.animation_data.action
-    first, last = frame_range(action)
-    frames = np.arange(first, last + 1)
-    if len(frames) < 3:
-        raise ActionError(f"action '{action.name}' spans {len(frames)} frame(s); at least 3 are needed")
-    curves = _bone_curves(fcurves)
+    action = obj.animation_data.action if obj.animation_data else None
+    curves = _bone_curves(assigned_fcurves(obj))
     pose_bones = list(obj.pose.bones)
     if bones == "SELECTED":
         pose_bones = [pb for pb in pose_bones if is_selected(pb)]
         if not pose_bones:
             raise ActionError("no bones selected: select pose bones or read all bones")
-    columns, names = [], []
+    used = []  # (bone, rotation mode, property, channel count, its curves by index)
     for pb in pose_bones:
         mode = pb.rotation_mode
         if mode not in ROTATION_PATHS:
             raise ActionError(f"bone '{pb.name}' uses rotation mode {mode!r}, which mocapseg cannot read")
         path, count = ROTATION_PATHS[mode]
-        channels = curves.get((pb.name, path))
-        if not channels:
-            continue
+        if curves.get((pb.name, path)):
+            used.append((pb, mode, path, count, curves[(pb.name, path)]))
+    if not used:
+        raise ActionError(f"action '{action.name}' has no rotation curves for the chosen bones")
+    first, last = rotation_range([fc for *_, channels in used for fc in channels.values()], action.name)
+    frames = np.arange(first, last + 1)
+    columns, names = [], []
+    for pb, mode, path, count, channels in used:
         values = _columns(channels, frames, getattr(pb, path), count)
         if not np.all(np.isfinite(values)):
             raise ActionError(f"bone '{pb.name}' has NaN or infinite keys in '{action.name}'")

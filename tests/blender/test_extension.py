@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import re
 from pathlib import Path
 
 import bpy
@@ -390,3 +391,135 @@ def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_
     assert markers(fresh) == before and len(reads) == 1
     bpy.ops.mocapseg.detect_boundaries()
     assert len(reads) == 2
+
+
+# --- takes side by side, names, faithful splits ------------------------------------------------
+
+
+def test_two_takes_in_one_scene_keep_their_own_markers(ext, fresh) -> None:
+    a = import_bvh("131_03.bvh")
+    bpy.ops.object.select_all(action="DESELECT")
+    b = import_bvh("131_02.bvh")
+    for obj in (a, b):
+        bpy.context.view_layer.objects.active = obj
+        assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    api = ext.mocapseg_addon.api
+    own = {obj.name: api.segment(obj).boundary_frames.tolist() for obj in (a, b)}
+    assert sorted(m.frame for m in fresh.timeline_markers) == sorted(own[a.name] + own[b.name])  # interleaved
+    for obj in (a, b):
+        bpy.context.view_layer.objects.active = obj
+        assert api.marker_boundaries(fresh, obj) == sorted(set(own[obj.name]))
+        assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+        made = sorted((x for x in bpy.data.actions if x.get("mocapseg_source") == obj.animation_data.action.name),
+                      key=lambda x: x.frame_range[0])  # fmt: skip
+        assert [round(x.frame_range[0]) for x in made[1:]] == sorted(set(own[obj.name]))
+    # Detect on one take again replaces its markers only
+    bpy.context.view_layer.objects.active = a
+    bpy.ops.mocapseg.detect_boundaries(cutoff_hz=2.0)
+    assert set(own[b.name]) <= {m.frame for m in fresh.timeline_markers}
+    # a take with no markers of its own, only another take's in its range: Split says whose they are
+    api.clear_markers(fresh, b)
+    bpy.context.view_layer.objects.active = b
+    with pytest.raises(RuntimeError, match=f"were made for '{a.name}'"):
+        bpy.ops.mocapseg.split_action()
+
+
+@pytest.mark.parametrize("prefix", ["", "x" * 70, "動" * 21])
+def test_prefixes_that_cannot_make_names_are_refused_before_anything_changes(ext, fresh, prefix: str) -> None:
+    import_bvh("12_01.bvh")
+    limit = ext.mocapseg_addon.markers.MARKER_NAME_LIMIT
+    fits = prefix and len(prefix.encode()) + 3 <= limit
+    if fits:
+        assert bpy.ops.mocapseg.detect_boundaries(marker_prefix=prefix) == {"FINISHED"}
+        assert all(m.name.startswith(prefix) for m in fresh.timeline_markers)
+        return
+    before = markers(fresh)
+    with pytest.raises(RuntimeError, match="marker prefix"):
+        bpy.ops.mocapseg.detect_boundaries(marker_prefix=prefix)
+    with pytest.raises(RuntimeError, match="marker prefix"):
+        bpy.ops.mocapseg.split_action(marker_prefix=prefix)
+    assert markers(fresh) == before and not fresh.get("mocapseg_markers")
+
+
+def test_long_names_are_shortened_so_the_index_survives_and_a_second_split_replaces_the_first(ext, fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    limit = ext.mocapseg_addon.markers.ID_NAME_LIMIT
+    obj.animation_data.action.name = "take_" + "é" * ((limit - 5) // 2)  # as long as a name can be, in bytes
+    bpy.ops.mocapseg.split_action(nla=True)
+    made = sorted(a.name for a in bpy.data.actions if a.get("mocapseg_source"))
+    assert len(made) > 3 and all(len(n.encode()) <= limit for n in made)
+    assert [n[-7:] for n in made] == [f"prim{i:03d}" for i in range(1, len(made) + 1)]
+    bpy.ops.mocapseg.split_action(nla=True)
+    again = sorted(a.name for a in bpy.data.actions if a.get("mocapseg_source"))
+    assert again == made  # replaced, not made again as .001
+    tracks = [t.name for t in obj.animation_data.nla_tracks]
+    assert len(tracks) == 1 and tracks[0].endswith(" primitives") and len(tracks[0].encode()) <= 63
+
+
+def test_each_primitive_is_the_source_trimmed_with_every_curve_and_key_attribute(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    curves = fcurves(obj)
+    noisy, muted, eased = curves[5], curves[9], curves[12]
+    noise = noisy.modifiers.new("NOISE")
+    noise.strength, noise.scale = 0.3, 7.0
+    muted.mute = True
+    muted.lock = True
+    kp = eased.keyframe_points
+    for k in list(kp)[::3]:
+        k.easing, k.amplitude, k.type, k.interpolation = "EASE_IN", 1.5, "BREAKDOWN", "ELASTIC"
+    obj["energy"] = 0.0  # a custom property animated in the same action
+    for frame, value in ((1, 0.0), (400, 2.0), (900, -1.0)):
+        obj["energy"] = value
+        obj.keyframe_insert('["energy"]', frame=frame)
+    bpy.ops.mocapseg.detect_boundaries()
+    assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+    source = obj.animation_data.action
+    made = [a for a in bpy.data.actions if a.get("mocapseg_source") == source.name]
+    source_curves = {(fc.data_path, fc.array_index): fc for fc in fcurves(obj)}
+    attributes = ("mute", "lock", "hide", "extrapolation", "color_mode", "auto_smoothing")
+    key_attributes = ("interpolation", "easing", "amplitude", "back", "period", "type", "handle_left_type",
+                      "handle_right_type")  # fmt: skip
+    addon = ext.mocapseg_addon
+    for action in made:
+        a, b = (round(f) for f in action.frame_range)
+        copies = {(fc.data_path, fc.array_index): fc for fc in addon.action_io.all_fcurves(action)}
+        assert copies.keys() == source_curves.keys()
+        for key, fc in copies.items():
+            src = source_curves[key]
+            assert [getattr(fc, x) for x in attributes] == [getattr(src, x) for x in attributes]
+            assert (fc.group.name if fc.group else None) == (src.group.name if src.group else None)
+            assert [(m.type, m.mute) for m in fc.modifiers] == [(m.type, m.mute) for m in src.modifiers]
+            for m, n in zip(fc.modifiers, src.modifiers):
+                assert (m.strength, m.scale, m.phase) == (n.strength, n.scale, n.phase)
+            inside = [k for k in src.keyframe_points if a <= k.co[0] <= b]
+            got = {round(k.co[0], 4): k for k in fc.keyframe_points}
+            for i, k in enumerate(inside):
+                # a key next to a cut inside a Bezier segment keeps its shape with a free handle on that side
+                same = key_attributes if 0 < i < len(inside) - 1 else key_attributes[:-2]
+                assert [getattr(got[round(k.co[0], 4)], x) for x in same] == [getattr(k, x) for x in same]
+            for frame in range(a, b + 1):
+                assert fc.evaluate(frame) == pytest.approx(src.evaluate(frame), abs=1e-6), (key, frame)
+
+
+def test_a_stray_key_far_away_neither_stretches_the_take_nor_freezes_blender(ext, fresh) -> None:
+    obj = import_bvh("13_32.bvh")
+    features, first = reference_features(ext, obj)
+    location = next(fc for fc in fcurves(obj) if fc.data_path.endswith(".location"))
+    location.keyframe_points.insert(1e7, 0.0)  # on a curve that is not segmented
+    want = ext.core.segment(features, scene_fps(fresh)).boundaries + first
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    assert sorted(m.frame for m in fresh.timeline_markers) == want.tolist()
+    assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+    made = [a for a in bpy.data.actions if a.get("mocapseg_source")]
+    assert max(a.frame_range[1] for a in made) == 337
+    rotation = next(fc for fc in fcurves(obj) if "rotation" in fc.data_path)
+    rotation.keyframe_points.insert(1e7, 0.0)  # on a curve that is: refused, naming it
+    with pytest.raises(RuntimeError, match=rf"more than 1,000,000\): curve {re.escape(rotation.data_path)}"):
+        bpy.ops.mocapseg.detect_boundaries()
+
+
+def test_an_action_without_keys_says_so(fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    for fc in fcurves(obj):
+        fc.keyframe_points.clear()
+    assert_refused(fresh, "has no keyframes")

@@ -1,0 +1,128 @@
+"""One action per primitive, each a copy of the source action trimmed to its frames.
+
+A copy keeps everything Blender keeps on an action and its F-curves
+(modifiers, mute, lock, groups, colours, extrapolation, slots, curves that
+animate no bone); the keys are then rewritten with every attribute they had
+(interpolation, easing, amplitude, back, period, handles and their types,
+keyframe type).  The source is copied once, emptied of keys, and that
+template is copied per primitive, so a split costs the keys it writes.
+"""
+
+import itertools
+from collections.abc import Callable, Sequence
+
+import bpy
+
+from . import action_io
+from .action_io import ActionError
+from .markers import ID_NAME_LIMIT as NAME_LIMIT
+
+#: ID property on each primitive action: the name of the action it was cut from
+SOURCE_KEY = "mocapseg_source"
+#: bytes an NLA track's name may hold
+TRACK_NAME_LIMIT = 63
+
+
+def _fit(text: str, limit: int) -> str:
+    """``text`` cut to at most ``limit`` bytes of UTF-8, never inside a character."""
+    return text.encode()[: max(limit, 0)].decode(errors="ignore")
+
+
+def names(template: str, action: str, pieces: Sequence[tuple[int, int]]) -> tuple[list[str], bool]:
+    """The primitives' names, and whether the action's name had to be shortened for them to fit.
+
+    When a name would pass Blender's limit, the ``{action}`` part is
+    shortened (the index and the rest of the template survive); a template
+    that is too long by itself is refused.
+    """
+
+    def render(base: str) -> list[str]:
+        return [template.format(action=base, index=i, start=a, end=b) for i, (a, b) in enumerate(pieces, start=1)]
+
+    try:
+        made = render(action)
+    except (KeyError, IndexError, ValueError) as exc:
+        raise ActionError(f"action name template {template!r} is not valid: {exc}") from None
+    longest = max(len(n.encode()) for n in made)
+    if longest <= NAME_LIMIT:
+        if len(set(made)) < len(made):
+            raise ActionError(f"action name template {template!r} gives several primitives the same name")
+        return made, False
+    base = _fit(action, len(action.encode()) - (longest - NAME_LIMIT))
+    made = render(base)
+    if not base or max(len(n.encode()) for n in made) > NAME_LIMIT or len(set(made)) < len(made):
+        raise ActionError(f"action name template {template!r} makes names longer than Blender's {NAME_LIMIT} bytes")
+    return made, True
+
+
+class Primitives(list):
+    """The primitive actions made, and whether their names had to be shortened to fit."""
+
+    shortened: bool = False
+
+
+def _forget_earlier(obj: bpy.types.Object, source: bpy.types.Action, track_name: str) -> None:
+    """Remove the NLA track and the primitives an earlier split made from ``source``."""
+    for track in [t for t in obj.animation_data.nla_tracks if t.name == track_name]:
+        obj.animation_data.nla_tracks.remove(track)
+    for action in [a for a in bpy.data.actions if a.get(SOURCE_KEY) == source.name and a != source]:
+        bpy.data.actions.remove(action)
+
+
+def split(
+    obj: bpy.types.Object,
+    frames: Sequence[int],
+    *,
+    first: int,
+    last: int,
+    name_template: str,
+    start_at_one: bool,
+    nla: bool,
+    progress: Callable[[int, int], None] | None = None,
+) -> Primitives:
+    """The primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``.
+
+    A split of the same source made earlier is replaced; the source itself is untouched.
+    """
+    source = obj.animation_data.action
+    cuts = sorted({int(f) for f in frames if first < f < last})
+    pieces = list(itertools.pairwise([first, *cuts, last]))
+    primitive_names, shortened = names(name_template, source.name, pieces)
+    curves = action_io.all_fcurves(source)
+    keys = [action_io.Keys.read(fc) for fc in curves]
+    if not any(len(k) for k in keys):
+        raise ActionError(f"action '{source.name}' has no keyframes to split")
+    edges = [first, *cuts, last]
+    values = [action_io.cut_values(fc, edges) if len(k) else [0.0] * len(edges) for fc, k in zip(curves, keys)]
+    track_name = _fit(source.name, TRACK_NAME_LIMIT - len(" primitives")) + " primitives"
+    _forget_earlier(obj, source, track_name)
+    slot = obj.animation_data.action_slot if action_io.SLOTTED else None
+    slot_id = slot.identifier if slot is not None else None
+    template = source.copy()
+    try:
+        for fc in action_io.all_fcurves(template):
+            fc.keyframe_points.clear()
+        made = Primitives()
+        made.shortened = shortened
+        for i, (name, (a, b)) in enumerate(zip(primitive_names, pieces)):
+            action = template.copy()
+            action.name = name
+            action.use_fake_user = True
+            action[SOURCE_KEY] = source.name
+            shift = 1 - a if start_at_one else 0
+            for fc, k, v in zip(action_io.all_fcurves(action), keys, values):
+                if len(k):
+                    action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]))
+            made.append(action)
+            if progress:
+                progress(len(made), len(pieces))
+    finally:
+        bpy.data.actions.remove(template)
+    if nla:
+        track = obj.animation_data.nla_tracks.new()
+        track.name = track_name
+        for action, (a, _) in zip(made, pieces):
+            strip = track.strips.new(action.name, int(a), action)
+            if slot_id is not None and hasattr(strip, "action_slot"):
+                strip.action_slot = next(s for s in action.slots if s.identifier == slot_id)
+    return made

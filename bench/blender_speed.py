@@ -1,6 +1,7 @@
 """Time the add-on's Blender path on a 6250-frame action (Blender as a module, the checkout's code).
 
-    .venvs/dev/bin/python bench/blender_speed.py
+    .venvs/dev/bin/python bench/blender_speed.py                  # the 6250-frame figures
+    .venvs/dev/bin/python bench/blender_speed.py --frames 100000   # one long take: detect, split, memory
 
 A 6250-frame take is written by repeating the motion of CMU 01_01 (31 joints)
 and imported with Blender's BVH importer.  Timed, median of 5 runs:
@@ -45,12 +46,40 @@ def median(fn, repeats: int = 5) -> float:
     return statistics.median(times)
 
 
+def long_take_run(frames: int) -> None:
+    """Detect and split once on a take of ``frames`` frames (the long-take figures), with peak memory."""
+    import resource
+
+    scene = bpy.context.scene
+    obj = bpy.context.view_layer.objects.active
+    before = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    t0 = time.perf_counter()
+    seg = api.segment(obj, scene=scene)
+    api.write_markers(scene, seg, obj=obj)
+    t1 = time.perf_counter()
+    made = api.split(obj, seg)
+    t2 = time.perf_counter()
+    after = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    stages = ", ".join(f"{k} {v:.2f} s" for k, v in seg.timings.items())
+    print(f"{frames} frames, Blender {bpy.app.version_string}: detect + markers {t1 - t0:.2f} s ({stages}); "
+          f"split into {len(made)} actions {t2 - t1:.2f} s; peak memory {before:.0f} -> {after:.0f} MiB")  # fmt: skip
+
+
 def main() -> None:
+    import argparse
+
+    global FRAMES
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--frames", type=int, default=FRAMES, help="take length; other than 6250: one long-take run")
+    FRAMES = ap.parse_args().frames
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "long.bvh"
         long_take(path)
         bpy.ops.wm.read_homefile(use_empty=True)
         bpy.ops.import_anim.bvh(filepath=str(path), update_scene_fps=True)
+    if FRAMES != 6250:
+        long_take_run(FRAMES)
+        return
     scene = bpy.context.scene
     obj = bpy.context.view_layer.objects.active
     curves = action_io.assigned_fcurves(obj)

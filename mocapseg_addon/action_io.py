@@ -8,6 +8,7 @@ helpers here, so that difference lives in one file.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -122,6 +123,11 @@ class Keys:
     def __len__(self) -> int:
         return len(self.values["co"])
 
+    @functools.cached_property
+    def times(self) -> np.ndarray:
+        """The key times, contiguous (a strided column would be copied by every search)."""
+        return np.ascontiguousarray(self.values["co"][:, 0])
+
 
 def cut_values(fcurve: bpy.types.FCurve, frames: list[int]) -> list[float]:
     """The curve's own value (its keys, without modifiers) at each of ``frames``."""
@@ -206,7 +212,7 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
     (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
     """
     whole = keys.values
-    times = whole["co"][:, 0]
+    times = keys.times
     lo, hi = int(np.searchsorted(times, first, "left")), int(np.searchsorted(times, last, "right"))
     around = slice(max(lo - 1, 0), min(hi + 1, len(times)))  # the keys inside and one beyond each end
     part = {attr: v[around].copy() for attr, v in whole.items()}

@@ -14,7 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Generator, Sequence
 
 import bpy
 
@@ -23,7 +23,9 @@ from . import markers, pose_features
 from . import split as split_module
 from .action_io import ActionError
 
-__all__ = ["ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "split", "write_markers"]
+__all__ = [
+    "ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "split", "split_steps", "write_markers"
+]
 
 #: the scene property recording every marker this add-on made, and for which take
 MARKER_RECORD = markers.RECORD
@@ -123,8 +125,31 @@ def split(
     shortened for the names to fit.  ``progress(done, total)`` follows each
     primitive.
     """
+    run = split_steps(obj, boundaries, name_template=name_template, start_at_one=start_at_one, nla=nla)
+    while True:
+        try:
+            done, total = next(run)
+        except StopIteration as finished:
+            return finished.value
+        if progress:
+            progress(done, total)
+
+
+def split_steps(
+    obj: bpy.types.Object,
+    boundaries: core.Segmentation | Sequence[int],
+    *,
+    name_template: str = "{action}_prim{index:03d}",
+    start_at_one: bool = False,
+    nla: bool = False,
+) -> Generator[tuple[int, int], None, split_module.Primitives]:
+    """:func:`split` one primitive per step: yields ``(done, total)``, returns the primitives.
+
+    Closing it before the end (a cancel) removes what it made and leaves an
+    earlier split of the same source as it was.
+    """
     # the frames segmented: what the bones' rotation curves span (a stray key elsewhere does not stretch it)
     first, last = pose_features.rotation_range(pose_features.rotation_curves(obj), obj.animation_data.action.name)
     frames = boundaries.boundary_frames.tolist() if isinstance(boundaries, core.Segmentation) else list(boundaries)
-    return split_module.split(obj, frames, first=first, last=last, name_template=name_template,
-                              start_at_one=start_at_one, nla=nla, progress=progress)  # fmt: skip
+    return split_module.steps(obj, frames, first=first, last=last, name_template=name_template,
+                              start_at_one=start_at_one, nla=nla)  # fmt: skip

@@ -1,5 +1,7 @@
 """Operators: translate between the user and :mod:`.api`, report, and change nothing on failure."""
 
+import time
+
 import bpy
 
 from .. import core
@@ -105,38 +107,98 @@ class MOCAPSEG_OT_split_action(
         default="MARKERS",
     )
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
+    def start(self, context: bpy.types.Context):
+        """The split as steps (see ``split.steps``), its first primitive made; or ActionError before anything."""
         obj = context.active_object
         out = {name: self.value(context, name) for name in OutputProperties.__annotations__}
+        cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
+        self._seg = None
+        if not cuts:
+            self._seg = self.detect(context)
+            cuts = self._seg.boundary_frames.tolist()
+        self._run = api.split_steps(obj, cuts, name_template=out["name_template"],
+                                    start_at_one=out["start_at_one"], nla=out["nla"])  # fmt: skip
+        self._done, self._total = next(self._run)  # the checks, the reading, and the first primitive
+
+    def step(self, budget_s: float):
+        """Make primitives for about ``budget_s`` seconds; the primitives when all are made, else None."""
+        deadline = time.perf_counter() + budget_s
         try:
-            cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
-            seg = None
-            if not cuts:
-                seg = self.detect(context)
-                cuts = seg.boundary_frames.tolist()
-            wm = context.window_manager
-            wm.progress_begin(0, len(cuts) + 1)
-            try:
-                actions = api.split(
-                    obj,
-                    cuts,
-                    name_template=out["name_template"],
-                    start_at_one=out["start_at_one"],
-                    nla=out["nla"],
-                    progress=lambda done, _total: wm.progress_update(done),
-                )
-            finally:
-                wm.progress_end()
-        except ActionError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        if seg is not None:
-            live.show(context, obj, seg, len(actions))
+            while time.perf_counter() < deadline:
+                self._done, self._total = next(self._run)
+        except StopIteration as finished:
+            return finished.value
+        return None
+
+    def finish(self, context: bpy.types.Context, actions) -> set[str]:
+        obj = context.active_object
+        if self._seg is not None:
+            live.show(context, obj, self._seg, len(actions))
         elif context.window_manager.mocapseg_result.armature == obj.name:
             context.window_manager.mocapseg_result.actions = len(actions)
         note = " (the source's name shortened to fit Blender's name limit)" if actions.shortened else ""
         self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'{note}")
         return {"FINISHED"}
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        """All at once (scripts, the redo panel, background Blender), with progress in the window manager."""
+        wm = context.window_manager
+        try:
+            self.start(context)
+            wm.progress_begin(0, self._total)
+            try:
+                actions = None
+                while actions is None:
+                    actions = self.step(0.1)
+                    wm.progress_update(self._done)
+            finally:
+                wm.progress_end()
+        except ActionError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        return self.finish(context, actions)
+
+    def invoke(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
+        """From the panel: primitives made a few at a time, progress in the status bar, Esc cancels."""
+        if context.window is None:
+            return self.execute(context)
+        try:
+            self.start(context)
+        except ActionError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        wm = context.window_manager
+        wm.progress_begin(0, self._total)
+        self._timer = wm.event_timer_add(0.001, window=context.window)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
+        if event.type in {"ESC", "RIGHTMOUSE"}:
+            self._run.close()  # removes what this split made; an earlier split stays as it was
+            self.end(context)
+            self.report({"WARNING"}, "Split cancelled: nothing was made")
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"RUNNING_MODAL"}
+        try:
+            actions = self.step(0.05)
+        except ActionError as exc:
+            self.end(context)
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        context.window_manager.progress_update(self._done)
+        context.workspace.status_text_set(f"Splitting: {self._done} of {self._total} primitives (Esc to cancel)")
+        if actions is None:
+            return {"RUNNING_MODAL"}
+        self.end(context)
+        return self.finish(context, actions)
+
+    def end(self, context: bpy.types.Context) -> None:
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        context.workspace.status_text_set(None)
 
 
 class MOCAPSEG_OT_clear_markers(bpy.types.Operator):

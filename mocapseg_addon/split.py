@@ -9,7 +9,7 @@ template is copied per primitive, so a split costs the keys it writes.
 """
 
 import itertools
-from collections.abc import Callable, Sequence
+from collections.abc import Generator, Sequence
 
 import bpy
 
@@ -61,15 +61,14 @@ class Primitives(list):
     shortened: bool = False
 
 
-def _forget_earlier(obj: bpy.types.Object, source: bpy.types.Action, track_name: str) -> None:
-    """Remove the NLA track and the primitives an earlier split made from ``source``."""
-    for track in [t for t in obj.animation_data.nla_tracks if t.name == track_name]:
-        obj.animation_data.nla_tracks.remove(track)
-    for action in [a for a in bpy.data.actions if a.get(SOURCE_KEY) == source.name and a != source]:
-        bpy.data.actions.remove(action)
+def _earlier(obj: bpy.types.Object, source: bpy.types.Action, track_name: str) -> tuple[list, list]:
+    """The primitives an earlier split made from ``source``, and their NLA track(s)."""
+    actions = [a for a in bpy.data.actions if a.get(SOURCE_KEY) == source.name and a != source]
+    tracks = [t for t in obj.animation_data.nla_tracks if t.name == track_name]
+    return actions, tracks
 
 
-def split(
+def steps(
     obj: bpy.types.Object,
     frames: Sequence[int],
     *,
@@ -78,11 +77,13 @@ def split(
     name_template: str,
     start_at_one: bool,
     nla: bool,
-    progress: Callable[[int, int], None] | None = None,
-) -> Primitives:
-    """The primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``.
+) -> Generator[tuple[int, int], None, Primitives]:
+    """Make the primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``, one per step.
 
-    A split of the same source made earlier is replaced; the source itself is untouched.
+    Yields ``(done, total)`` after each primitive and returns them all.  A
+    split of the same source made earlier is replaced when this one
+    finishes; closed before that (cancelled), it removes what it made and
+    leaves the earlier split as it was.  The source itself is never touched.
     """
     source = obj.animation_data.action
     cuts = sorted({int(f) for f in frames if first < f < last})
@@ -95,15 +96,19 @@ def split(
     edges = [first, *cuts, last]
     values = [action_io.cut_values(fc, edges) if len(k) else [0.0] * len(edges) for fc, k in zip(curves, keys)]
     track_name = _fit(source.name, TRACK_NAME_LIMIT - len(" primitives")) + " primitives"
-    _forget_earlier(obj, source, track_name)
+    old_actions, old_tracks = _earlier(obj, source, track_name)
+    old_names = [a.name for a in old_actions]
+    for i, action in enumerate(old_actions):  # out of the way of the new names until this split is done
+        action.name = f"mocapseg-replaced-{i}"
     slot = obj.animation_data.action_slot if action_io.SLOTTED else None
     slot_id = slot.identifier if slot is not None else None
     template = source.copy()
+    made = Primitives()
+    made.shortened = shortened
+    done = False
     try:
         for fc in action_io.all_fcurves(template):
             fc.keyframe_points.clear()
-        made = Primitives()
-        made.shortened = shortened
         for i, (name, (a, b)) in enumerate(zip(primitive_names, pieces)):
             action = template.copy()
             action.name = name
@@ -114,15 +119,24 @@ def split(
                 if len(k):
                     action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]))
             made.append(action)
-            if progress:
-                progress(len(made), len(pieces))
+            yield len(made), len(pieces)
+        for track in old_tracks:
+            obj.animation_data.nla_tracks.remove(track)
+        for action in old_actions:
+            bpy.data.actions.remove(action)
+        if nla:
+            track = obj.animation_data.nla_tracks.new()
+            track.name = track_name
+            for action, (a, _) in zip(made, pieces):
+                strip = track.strips.new(action.name, int(a), action)
+                if slot_id is not None and hasattr(strip, "action_slot"):
+                    strip.action_slot = next(s for s in action.slots if s.identifier == slot_id)
+        done = True
+        return made
     finally:
         bpy.data.actions.remove(template)
-    if nla:
-        track = obj.animation_data.nla_tracks.new()
-        track.name = track_name
-        for action, (a, _) in zip(made, pieces):
-            strip = track.strips.new(action.name, int(a), action)
-            if slot_id is not None and hasattr(strip, "action_slot"):
-                strip.action_slot = next(s for s in action.slots if s.identifier == slot_id)
-    return made
+        if not done:  # cancelled or failed: nothing half made stays, the earlier split comes back
+            for action in made:
+                bpy.data.actions.remove(action)
+            for action, name in zip(old_actions, old_names):
+                action.name = name

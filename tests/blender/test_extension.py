@@ -523,3 +523,28 @@ def test_an_action_without_keys_says_so(fresh) -> None:
     for fc in fcurves(obj):
         fc.keyframe_points.clear()
     assert_refused(fresh, "has no keyframes")
+
+
+def test_a_cancelled_split_leaves_nothing_half_made_and_the_earlier_split_as_it_was(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    api = ext.mocapseg_addon.api
+    before = key_snapshot(obj)
+    seg = api.segment(obj)
+    first = api.split(obj, seg.boundary_frames.tolist()[:5], nla=True)
+    earlier = {a.name: tuple(a.frame_range) for a in first}
+    run = api.split_steps(obj, seg, nla=True)
+    progress = [next(run) for _ in range(4)]
+    assert progress[-1] == (4, seg.boundaries.size + 1)
+    run.close()  # what Esc does in the panel
+    made = {a.name: tuple(a.frame_range) for a in bpy.data.actions if a.get("mocapseg_source")}
+    assert made == earlier
+    assert [t.name for t in obj.animation_data.nla_tracks] == ["131_03 primitives"]
+    assert not any(a.name.startswith("mocapseg-replaced") for a in bpy.data.actions)
+    after = key_snapshot(obj)
+    assert all(np.array_equal(before[k], after[k]) for k in before)
+
+
+def test_the_panel_button_path_runs_without_a_window_too(fresh) -> None:
+    import_bvh("13_32.bvh")
+    assert bpy.ops.mocapseg.split_action("INVOKE_DEFAULT") == {"FINISHED"}  # headless: no modal, all at once
+    assert len([a for a in bpy.data.actions if a.get("mocapseg_source")]) > 1

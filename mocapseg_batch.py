@@ -241,6 +241,11 @@ def outputs_of(take: Take, out: Path, args: argparse.Namespace) -> dict[str, Pat
     return paths
 
 
+def files_of(paths: dict[str, Path]) -> set[Path]:
+    """The files ``outputs_of`` stands for: a .gltf comes with its .bin."""
+    return {*paths.values(), *([paths["gltf"].with_suffix(".bin")] if "gltf" in paths else [])}
+
+
 def every_output(take: Take, out: Path) -> list[Path]:
     base = out / take.name
     return [base.with_suffix(s) for s in (".json", ".blend", ".png", ".gltf", ".bin", ".fbx")]
@@ -455,7 +460,7 @@ def run(args: argparse.Namespace, mocapseg) -> int:
             failed(take, _explain(exc))
             continue
         paths = outputs_of(take, out, args)
-        for path in set(every_output(take, out)) - set(paths.values()) - {paths.get("gltf", out).with_suffix(".bin")}:
+        for path in set(every_output(take, out)) - files_of(paths):
             path.unlink(missing_ok=True)  # outputs this run no longer asks for
         if not args.force and up_to_date(take, paths, options, version):
             finish(take.name, row_from_summary(take.name, "skipped", json.loads(paths["json"].read_text())))

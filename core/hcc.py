@@ -200,5 +200,6 @@ def clusters(
     Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.ndarray | None = None
 ) -> list[tuple[int, int]]:
     """Final clusters as ``(first_row, last_row)`` pairs covering every row of ``Z``; see :func:`boundaries`."""
-    edges = [0, *boundaries(Z, threshold, start).tolist(), len(as_trajectory(Z, name="Z")) - 1]
+    Z = as_trajectory(Z, name="Z")
+    edges = [0, *boundaries(Z, threshold, start).tolist(), len(Z) - 1]
     return list(itertools.pairwise(edges))

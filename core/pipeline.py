@@ -140,7 +140,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     keyword of the same name: ``segment(X, 120, method="hcc+")``.
     """
     start = time.perf_counter()
-    settings = (settings or Settings()).replace(**overrides) if overrides else settings or Settings()
+    settings = (settings or Settings()).replace(**overrides)
     X = as_trajectory(features)
     fps = check_fps(fps)
     t0 = time.perf_counter()

@@ -37,13 +37,6 @@ def remember(obj: bpy.types.Object, seg: core.Segmentation, settings: core.Setti
     _cache[obj.name] = (_key(obj, settings, reading, scene), seg)
 
 
-def forget(obj_name: str | None = None) -> None:
-    if obj_name is None:
-        _cache.clear()
-    else:
-        _cache.pop(obj_name, None)
-
-
 def cached(obj: bpy.types.Object | None, settings: core.Settings, reading: dict,
            scene: bpy.types.Scene) -> core.Segmentation | None:  # fmt: skip
     """The armature's last detection if it was made from these settings (granularity aside), else None."""
@@ -51,7 +44,7 @@ def cached(obj: bpy.types.Object | None, settings: core.Settings, reading: dict,
         return None
     key, seg = _cache[obj.name]
     if key != _key(obj, settings, reading, scene):
-        forget(obj.name)
+        del _cache[obj.name]
         return None
     return seg
 

@@ -43,8 +43,12 @@ CHANCE_DRAWS = 200
 class Recording:
     name: str
     markers: dict[str, np.ndarray]  # name -> frames x 3 (metres), occlusions interpolated
-    reference: np.ndarray  # boundary rows of the cropped take
+    edges: np.ndarray  # every labelled start and end, as rows of the cropped take
     frames: int
+
+    def reference(self, tolerance: int) -> np.ndarray:
+        """The boundaries to find: the labelled edges, without those within ``tolerance`` of either end."""
+        return self.edges[(self.edges > tolerance) & (self.edges < self.frames - 1 - tolerance)]
 
 
 def _read_tsv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -65,8 +69,8 @@ def _read_tsv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     return frame, markers
 
 
-def load(tolerance: int = TOLERANCES[0]) -> list[Recording]:
-    """Every recording, cropped to its labelled frames, with its reference boundaries."""
+def load() -> list[Recording]:
+    """Every recording, cropped to its labelled frames, with its labelled edges."""
     out = []
     for tsv in sorted(DATA.glob("*.tsv")):
         frame, markers = _read_tsv(tsv)
@@ -76,9 +80,7 @@ def load(tolerance: int = TOLERANCES[0]) -> list[Recording]:
         last = max(s["end index"] for s in whole)
         rows = np.flatnonzero((frame >= first) & (frame <= last))
         edges = np.unique([s[k] for s in whole for k in ("start index", "end index")]) - first
-        n = len(rows)
-        reference = edges[(edges > tolerance) & (edges < n - 1 - tolerance)]
-        out.append(Recording(tsv.stem, {k: v[rows] for k, v in markers.items()}, reference, n))
+        out.append(Recording(tsv.stem, {k: v[rows] for k, v in markers.items()}, edges, len(rows)))
     return out
 
 
@@ -127,7 +129,7 @@ def pooled(predictions: list[np.ndarray], recordings: list[Recording], tolerance
     """Precision, recall, F1 from the matches of every recording together, and boundaries per second."""
     tp = npred = nref = 0
     for p, r in zip(predictions, recordings):
-        m = evaluate.match(p, r.reference, tolerance)
+        m = evaluate.match(p, r.reference(tolerance), tolerance)
         tp, npred, nref = tp + m.matched, npred + m.predicted, nref + m.reference
     precision = tp / npred if npred else 0.0
     recall = tp / nref if nref else 0.0
@@ -193,10 +195,11 @@ def cross_validated(segs: list[core.Segmentation], recordings: list[Recording], 
 def tables() -> str:
     recordings = load()
     seconds = sum(r.frames for r in recordings) / FPS
-    refs = sum(len(r.reference) for r in recordings)
+    refs = [sum(len(r.reference(t)) for r in recordings) for t in TOLERANCES]
+    counts = ", ".join(f"{n} at {t} frames ({n / seconds:.2f} per second)" for n, t in zip(refs, TOLERANCES))
     out = [
-        f"{len(recordings)} recordings, {seconds:.0f} s, {refs} reference boundaries "
-        f"({refs / seconds:.2f} per second). Pooled one-to-one matching; chance = the same cuts circularly "
+        f"{len(recordings)} recordings, {seconds:.0f} s; reference boundaries (those within the tolerance of "
+        f"either end left out): {counts}. Pooled one-to-one matching; chance = the same cuts circularly "
         f"shifted (mean of {CHANCE_DRAWS} draws).",
     ]
     for feature_name, build in FEATURES.items():

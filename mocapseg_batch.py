@@ -92,13 +92,14 @@ def parser(core) -> argparse.ArgumentParser:
                     help="start a fresh worker after this many takes (default 0: never)")  # fmt: skip
     for name in core.settings.FIELDS:
         d = core.settings.describe(name)
+        shown = "the method's own" if d["default"] is None else d["default"]
         ap.add_argument(
             _flag(name),
             dest=name,
-            type=type(d["default"]),
+            type=float if d["default"] is None else type(d["default"]),
             default=d["default"],
             choices=d["choices"] or None,
-            help=f"{d['help']} (default: {d['default']})".replace("%", "%%"),
+            help=f"{d['help']} (default: {shown})".replace("%", "%%"),
         )
     ap.add_argument("--bones", default="ALL", help="ALL (default); a batch has no bone selection")
     ap.add_argument("--include-root-location", action="store_true", help="add the root bone's location curves")

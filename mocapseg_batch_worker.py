@@ -126,7 +126,7 @@ def take(job: dict, mocapseg) -> dict:
         "fps": rate,
         "frames": seg.frames,
         "frame_range": [seg.first_frame, seg.first_frame + seg.frames - 1],
-        "parameters": {**seg.settings.to_dict(), **job["read"], **output},
+        "parameters": {**seg.settings.to_dict(), "merge_angle": seg.settings.angle, **job["read"], **output},
         "boundaries": {
             "frames": seg.boundary_frames.tolist(),
             "seconds": [b / rate for b in seg.boundaries.tolist()],

@@ -34,8 +34,8 @@ from mocapseg.dev import bvh, evaluate
 
 HERE = Path(__file__).resolve().parent
 
-EVAL_SEEDS = (0, 1, 2, 3, 4)
-TUNE_SEEDS = (100, 101)
+EVAL_SEEDS = synthetic.EVAL_SEEDS
+TUNE_SEEDS = synthetic.TUNE_SEEDS
 TOLERANCE_FRAMES_AT_60 = 10
 STABILITY_TOLERANCE_S = 1 / 6
 
@@ -60,8 +60,8 @@ def bottom_up(Z: np.ndarray, fps: float, pen: float) -> np.ndarray:
 
 #: name -> (function(Z, fps, parameter), grid of the parameter to tune, or None)
 METHODS = {
+    "hcc+": (lambda Z, fps, _: core.hccplus.boundaries(Z, fps, core.Settings().threshold), None),
     "hcc": (lambda Z, fps, _: core.hcc.boundaries(Z), None),
-    "hcc+": (lambda Z, fps, _: core.hccplus.boundaries(Z, fps), None),
     "velocity": (lambda Z, fps, p: baselines.velocity_boundaries(Z, p), (0.05, 0.1, 0.2, 0.3, 0.4, 0.5)),
     "curvature": (lambda Z, fps, p: baselines.curvature_boundaries(Z, fps, p), (1.5, 2, 3, 4, 6, 8, 12)),
     "kernelcpd": (kernel_cpd, (3, 10, 30, 100, 300, 1000)),
@@ -77,24 +77,36 @@ def reduce(X: np.ndarray, fps: float) -> np.ndarray:
 # --- synthetic quality --------------------------------------------------------------------------
 
 
-def synthetic_takes(seeds) -> dict[tuple[str, int], tuple[np.ndarray, synthetic.Synthetic]]:
-    out = {}
-    for regime in synthetic.REGIMES:
-        for seed in seeds:
-            take = synthetic.generate(regime, seed)
-            out[regime, seed] = (reduce(take.features, take.fps), take)
-    return out
+def synthetic_takes(seeds) -> list[tuple[np.ndarray, synthetic.Synthetic]]:
+    takes = [synthetic.generate(regime, seed) for regime in synthetic.REGIMES for seed in seeds]
+    return [(reduce(t.features, t.fps), t) for t in takes]
 
 
-def scores(method: str, param, takes) -> dict[str, list[evaluate.Match]]:
+def tolerance(take: synthetic.Synthetic) -> float:
+    return evaluate.frames_tolerance(take.fps, TOLERANCE_FRAMES_AT_60)
+
+
+def scores(method: str, param, takes) -> dict[str, list[tuple[evaluate.Match, int]]]:
+    """Per regime: each take's match, and how many cuts fell inside its long holds."""
     fn, _ = METHODS[method]
-    out: dict[str, list[evaluate.Match]] = {}
-    for (regime, _), (Z, take) in takes.items():
+    out: dict[str, list[tuple[evaluate.Match, int]]] = {}
+    for Z, take in takes:
         found = fn(Z, take.fps, param)
-        out.setdefault(regime, []).append(
-            evaluate.match(found, take.truth, evaluate.frames_tolerance(take.fps, TOLERANCE_FRAMES_AT_60))
-        )
+        inside = synthetic.inside_holds(found, take, tolerance(take))
+        out.setdefault(take.regime, []).append((evaluate.match(found, take.truth, tolerance(take)), inside))
     return out
+
+
+def chance(method: str, param, takes, draws: int = 20) -> dict[str, float]:
+    """Per regime: mean F1 of the method's cuts circularly shifted by a random offset within each take."""
+    fn, _ = METHODS[method]
+    rng = np.random.default_rng(0)
+    out: dict[str, list[float]] = {}
+    for Z, take in takes:
+        found, n = fn(Z, take.fps, param), len(Z)
+        f1 = [evaluate.match((found + rng.integers(n)) % n, take.truth, tolerance(take)).f1 for _ in range(draws)]
+        out.setdefault(take.regime, []).append(float(np.mean(f1)))
+    return {k: float(np.mean(v)) for k, v in out.items()}
 
 
 def tune(tuning) -> dict[str, object]:
@@ -103,40 +115,81 @@ def tune(tuning) -> dict[str, object]:
         if grid is None:
             chosen[name] = None
             continue
-        mean_f1 = {p: np.mean([m.f1 for ms in scores(name, p, tuning).values() for m in ms]) for p in grid}
+        mean_f1 = {p: np.mean([m.f1 for ms in scores(name, p, tuning).values() for m, _ in ms]) for p in grid}
         chosen[name] = max(mean_f1, key=mean_f1.get)
     return chosen
 
 
 def quality_table(chosen, evaluation) -> tuple[str, dict[str, dict[str, float]]]:
-    header = ["method", "parameter"] + [f"{r} P / R / F1" for r in synthetic.REGIMES] + ["mean F1"]
-    rows, f1 = [], {}
-    for name in METHODS:
-        per = scores(name, chosen[name], evaluation)
-        cells, f1[name] = [name, "-" if chosen[name] is None else str(chosen[name])], {}
-        for regime in synthetic.REGIMES:
-            ms = per[regime]
-            p, r, f = (np.mean([getattr(m, k) for m in ms]) for k in ("precision", "recall", "f1"))
-            f1[name][regime] = float(f)
-            cells.append(f"{p:.2f} / {r:.2f} / **{f:.3f}**")
-        cells.append(f"{np.mean(list(f1[name].values())):.3f}")
-        rows.append(cells)
+    """Regimes down, methods across: mean F1 per regime (the best in bold), cuts inside long holds, chance."""
+    per = {name: scores(name, chosen[name], evaluation) for name in METHODS}
+    f1 = {name: {r: float(np.mean([m.f1 for m, _ in v])) for r, v in per[name].items()} for name in METHODS}
+    luck = chance("hcc+", None, evaluation)
+    rows = []
+    for regime in synthetic.REGIMES:
+        best = max(f1[name][regime.name] for name in METHODS)
+        cells = [f"**{f1[n][regime.name]:.3f}**" if f1[n][regime.name] == best else f"{f1[n][regime.name]:.3f}"
+                 for n in METHODS]  # fmt: skip
+        rows.append([regime.name, regime.description, *cells, f"{luck[regime.name]:.3f}"])
+    rows.append(["mean", "", *(f"{np.mean(list(f1[n].values())):.3f}" for n in METHODS), ""])
+    rows.append(["worst", "", *(f"{min(f1[n].values()):.3f}" for n in METHODS), ""])
+    inside = [str(sum(i for v in per[n].values() for _, i in v)) for n in METHODS]
+    rows.append([f"cuts inside holds of {synthetic.LONG_HOLD_S:g} s or more", "all takes", *inside, ""])
+    params = ["-" if chosen[n] is None else str(chosen[n]) for n in METHODS]
+    rows.append(["parameter (tuning seeds)", "", *params, ""])
+    header = ["regime", "what varies", *METHODS, "chance (hcc+ shifted)"]
     return speed.table(header, rows), f1
 
 
 def regime_table(takes) -> str:
     rows = []
     for regime in synthetic.REGIMES:
-        ratios = [synthetic.speed_minimum_ratio(t.features, t.fps) for (r, _), (_, t) in takes.items() if r == regime]
-        sizes = [(len(t.features), len(t.truth)) for (r, _), (_, t) in takes.items() if r == regime]
+        mine = [t for _, t in takes if t.regime == regime.name]
+        turns = np.concatenate([t.turns for t in mine])
         rows.append([
-            regime, f"{np.mean([s[0] for s in sizes]):.0f}", f"{np.mean([s[1] for s in sizes]):.0f}",
-            f"{np.median(ratios):.2f}",
+            regime.name, f"{regime.fps:g}", f"{np.mean([len(t.features) for t in mine]):.0f}",
+            f"{np.mean([len(t.truth) for t in mine]):.0f}", ", ".join(sorted({t.skeleton for t in mine})),
+            f"{np.percentile(turns, 5):.0f} / {np.median(turns):.0f} / {np.percentile(turns, 95):.0f}",
+            f"{regime.noise:g}",
         ])  # fmt: skip
-    for name in ("131_01", "131_02", "12_01", "01_01"):
-        X, fps = real_take(name)
-        rows.append([f"real walk {name}", len(X), "-", f"{synthetic.speed_minimum_ratio(X, fps):.2f}"])
-    return speed.table(["take", "frames", "boundaries", "median speed minimum / mean speed"], rows)
+    header = ["regime", "fps", "frames", "boundaries", "skeletons", "turn 5 / 50 / 95 % (degrees)", "noise"]
+    return speed.table(header, rows)
+
+
+#: HCC+ with one cue taken away at a time (its constants, set so the cue never fires); merge angle in degrees
+ABLATION = {
+    "HCC (the paper)": None,
+    "rests only (no dips)": ({"dip": 2.0}, 45.0),
+    "dips only (no rests)": ({"rest": 0.0}, 45.0),
+    "rests cut once, never at both ends": ({"hold": 1e9}, 45.0),
+    "no hierarchy (every dip kept)": ({}, 0.0),
+    "HCC+ at the paper's 90 degrees": ({}, 90.0),
+    "HCC+ (45 degrees)": ({}, 45.0),
+}
+
+
+def ablation_table(evaluation) -> str:
+    """What each cue adds: F1 on the real labels (rotation-like, 1/6 s) and over the synthetic regimes."""
+    recordings = labels.load()
+    label_Z = [reduce(labels.rotation_features(r.markers), labels.FPS) for r in recordings]
+    rows = []
+    for name, variant in ABLATION.items():
+
+        def cut(Z: np.ndarray, fps: float, variant=variant) -> np.ndarray:
+            if variant is None:
+                return core.hcc.boundaries(Z)
+            constants, merge_angle = variant
+            return core.hccplus.boundaries(Z, fps, core.settings.threshold(merge_angle), **constants)
+
+        real = labels.pooled([cut(Z, labels.FPS) for Z in label_Z], recordings, labels.TOLERANCES[0])
+        per: dict[str, list[float]] = {}
+        for Z, take in evaluation:
+            per.setdefault(take.regime, []).append(evaluate.match(cut(Z, take.fps), take.truth, tolerance(take)).f1)
+        regime_f1 = {k: float(np.mean(v)) for k, v in per.items()}
+        worst = min(regime_f1, key=regime_f1.get)
+        rows.append([name, f"{real[2]:.3f}", f"{np.mean(list(regime_f1.values())):.3f}",
+                     f"{regime_f1[worst]:.3f} ({worst})"])  # fmt: skip
+    return speed.table(["variant", "real labels F1", "synthetic mean F1", "synthetic worst F1"], rows)
 
 
 # --- real takes ---------------------------------------------------------------------------------
@@ -209,13 +262,14 @@ def plots(f1: dict[str, dict[str, float]], scaling: list[tuple[int, float]], per
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    fig, ax = plt.subplots(figsize=(9, 4))
+    fig, ax = plt.subplots(figsize=(12, 4))
     names = list(f1)
+    regimes = [r.name for r in synthetic.REGIMES]
     width = 0.8 / len(names)
     for i, name in enumerate(names):
-        values = [f1[name][r] for r in synthetic.REGIMES]
-        ax.bar(np.arange(3) + (i - len(names) / 2 + 0.5) * width, values, width, label=name)
-    ax.set_xticks(range(3), synthetic.REGIMES)
+        values = [f1[name][r] for r in regimes]
+        ax.bar(np.arange(len(regimes)) + (i - len(names) / 2 + 0.5) * width, values, width, label=name)
+    ax.set_xticks(range(len(regimes)), regimes, fontsize=8)
     ax.set_ylim(0, 1.05)
     ax.axhline(0.9, color="0.4", ls="--", lw=0.8)
     ax.set_ylabel(f"F1 (tolerance {TOLERANCE_FRAMES_AT_60} frames at 60 fps)")
@@ -249,6 +303,7 @@ def main() -> None:
     evaluation = synthetic_takes(EVAL_SEEDS)
     quality, f1 = quality_table(chosen, evaluation)
     regimes = regime_table(evaluation)
+    ablation = ablation_table(evaluation)
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -277,18 +332,30 @@ the other eight recordings, for each recording in turn; the scores are of the re
 
 ## Table 1 analog: semi-synthetic takes with known boundaries
 
-Real CMU poses joined by minimum-jerk submovements (`bench/synthetic.py`), 60 fps, seeds
-{", ".join(map(str, EVAL_SEEDS))} per regime. Parameters were tuned on seeds {", ".join(map(str, TUNE_SEEDS))}
-(one value per method for all regimes, by mean F1); HCC has none, HCC+'s defaults were chosen on the same tuning seeds.
+Real poses of all four bundled skeletons joined by minimum-jerk submovements (`bench/synthetic.py`),
+nine regimes, seeds {", ".join(map(str, EVAL_SEEDS))} per regime. The baselines' parameters were tuned on
+seeds {", ".join(map(str, TUNE_SEEDS))} (one value per method for all regimes, by mean F1); HCC has none;
+HCC+'s constants were chosen on the same tuning seeds together with the real labels
+(`bench/tune_hccplus.py`). The truth: the middle of each overlap or short hold, both ends of a hold of
+{synthetic.LONG_HOLD_S:g} s or more (and of a resting start or end that long). Chance: HCC+'s own cuts
+circularly shifted within each take (mean of 20 draws).
 
 {quality}
 
 ![F1 per method and regime](f1.png)
 
-The regimes, and the figure the issue asked to check (local minima of the speed of the reduced
-trajectory with prominence at least 5 % of its mean, first and last half second left out):
+The regimes as generated (turns: the angle in pose space between consecutive movements):
 
 {regimes}
+
+## What each cue of HCC+ adds
+
+HCC+ with one cue switched off at a time (`core.hccplus` constants set so the cue never fires), on
+the real labels (rotation-like features, 1/6 s, pooled over the nine recordings; the constants were
+chosen on these labels, so `bench/tune_hccplus.py`'s nested cross-validation is the honest figure
+for the full method) and on the synthetic evaluation seeds.
+
+{ablation}
 
 ## Real takes without labels
 

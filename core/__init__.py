@@ -9,7 +9,7 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.pca`       principal components up to a variance share
 - :mod:`.cosine`    velocities and cosine distance
 - :mod:`.hcc`       hierarchical cosine clustering (the method), with every row's level in the hierarchy
-- :mod:`.hccplus`   HCC told where the trajectory bends and rests (beyond the paper)
+- :mod:`.hccplus`   HCC+, the paper's hierarchy over where the body rests or slows (the default)
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.settings`  every parameter, its default and range, once
 - :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity after the fact

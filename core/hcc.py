@@ -172,13 +172,19 @@ def _loop(Z: np.ndarray, limit: list[float], starts: list[int]) -> tuple[np.ndar
     return np.array(level), out
 
 
-def levels(Z: np.ndarray) -> np.ndarray:
+def levels(Z: np.ndarray, start: np.ndarray | None = None, walls: np.ndarray | None = None) -> np.ndarray:
     """Every row's level in cosine-distance units (0..2): the row is a boundary at ``t`` iff its level is > ``t``.
 
-    Rows 0 and ``len(Z) - 1`` are never boundaries (level 0).
+    Rows 0 and ``len(Z) - 1`` are never boundaries (level 0).  ``start`` (first
+    rows of clusters, from 0) begins from coarser clusters than single
+    velocities, and rows in ``walls`` are never merged (level ``inf``): both
+    for HCC+, the paper's HCC uses neither.
     """
     Z = as_trajectory(Z, name="Z")
-    level, _ = _merge(Z, [math.inf] * len(Z), _starts(len(Z), None))
+    limit = [math.inf] * len(Z)
+    for row in [] if walls is None else np.asarray(walls, dtype=np.int64).tolist():
+        limit[row] = -1.0
+    level, _ = _merge(Z, limit, _starts(len(Z), start))
     return level
 
 

@@ -1,29 +1,35 @@
-"""HCC+: the paper's hierarchical cosine clustering, told where the trajectory bends and where the body rests.
+"""HCC+: the paper's hierarchy over the places where the body rests or slows down.
 
-The benchmark (bench/results.md) shows what paper-exact HCC misses:
+Paper-exact HCC cuts where neighbouring velocity clusters point more than 90
+degrees apart.  On real labelled takes (bench/results.md) that misses what
+people cut at: the body stopping and starting again, and slowing down
+between two movements; and at rest, where the velocity is filtered noise
+pointing anywhere, it cuts a hold into many pieces.  HCC+ keeps HCC's
+clustering (smallest cosine distance first, least-squares slopes) but starts
+it from primitives bounded by three cues read off the reduced trajectory's
+speed, measured against the take's typical moving speed (its 90th
+percentile, so a take that rests half the time is read like one that never
+does):
 
-- at rest the velocity is filtered noise pointing anywhere, so HCC cuts a
-  hold into many small clusters (over-segmentation near rest);
-- movements that turn by less than 90 degrees are merged into one, even
-  where the turn is sharp or happens while the body slows down.
+- **rests**: runs slower than ``rest`` x that speed (pauses shorter than
+  ``gap`` seconds closed).  A rest of ``hold`` seconds or more is a primitive
+  of its own, cut where the body stops and where it starts again, never
+  inside; a shorter one is cut once, in its middle.  A take's own resting
+  start or end is cut where the motion starts or ends, when it is that long.
+- **dips**: local minima of the speed outside rests that fall at least
+  ``dip`` of the way from the lower neighbouring peak to zero: one movement
+  handing over to the next without stopping.
+- **the hierarchy**: HCC then merges neighbouring primitives from those
+  starting clusters exactly as the paper does, while they turn by at most
+  the merge angle.  Rests are never merged (the body stopped: whatever the
+  directions, a primitive ended there); a dip is removed when the movements
+  on either side go the same way, which is a hand slowing within one reach.
 
-HCC+ keeps the clustering (smallest cosine distance first, least-squares
-slopes, the paper's 90-degree rule) and adds two kinds of rows, found from
-the reduced trajectory's speed and curvature:
-
-- bends: curvature peaks at least ``bend`` x the take's median curvature, at
-  least 0.2 s apart.  Curvature ``|v x a| / |v|^3`` peaks where the direction
-  changes quickly, and where the body slows down between two movements;
-- holds: runs slower than ``rest`` x the mean speed, and the take's own
-  resting start and end.
-
-First pass: HCC with a wall at every bend, so the clusters on each side grow
-to whole movements before they are compared.  Inside a hold anything merges
-(with the movements it touches) and its middle row is a wall, so each hold
-between two movements is cut exactly once, and a resting start or end not at all.  Second pass:
-the same clustering continues from those clusters; two clusters meeting at a
-bend now merge unless they turn by more than ``turn`` (a cosine distance:
-0.3 is about 45 degrees), and everywhere else by the paper's rule.
+Each boundary's strength is the merge angle above which it disappears
+(180 for rests).  The ablation in the README shows what each cue adds on the
+real labels and the synthetic regimes.  Constants were chosen by
+leave-one-recording-out cross-validation on the labels together with the
+synthetic tuning seeds (bench/labels.py, bench/run.py).
 """
 
 from __future__ import annotations
@@ -32,50 +38,72 @@ import numpy as np
 from scipy import signal
 
 from . import hcc
-from .baselines import curvature, runs, speed
+from .baselines import runs, speed
 
-REST = 0.12
-BEND = 2.0
-TURN = 0.3
-BEND_GAP_S = 0.2
-REST_GAP_S = 0.1
-
-
-def bends(Z: np.ndarray, fps: float, bend: float = BEND) -> np.ndarray:
-    """Rows where the trajectory bends: curvature peaks ``bend`` x above its median, 0.2 s apart."""
-    kappa = curvature(Z)
-    peaks, _ = signal.find_peaks(kappa, height=bend * np.median(kappa), distance=max(1, round(BEND_GAP_S * fps)))
-    return peaks
+#: a row rests below this share of the take's typical moving speed (its 90th percentile)
+REST = 0.145
+#: a rest this long (seconds) or longer is a primitive of its own: cut at both ends
+HOLD_S = 0.65
+#: pauses in a rest shorter than this (seconds) are closed
+GAP_S = 0.1
+#: a dip counts when the speed falls this share of the way from the lower neighbouring peak to zero
+DIP = 0.3
+#: the percentile of the speed taken as the take's typical moving speed
+MOVING_PERCENTILE = 90.0
 
 
-def holds(Z: np.ndarray, fps: float, rest: float = REST) -> list[tuple[int, int]]:
-    """Runs (first, last row) slower than ``rest`` x the mean speed; gaps under 0.1 s are closed."""
+def _close(mask: np.ndarray, gap: int) -> np.ndarray:
+    """``mask`` with interior runs of False shorter than ``gap`` set True."""
+    mask = mask.copy()
+    for a, b in runs(~mask):
+        if a > 0 and b < len(mask) - 1 and b - a + 1 < gap:
+            mask[a : b + 1] = True
+    return mask
+
+
+def cues(
+    Z: np.ndarray, fps: float, *, rest: float = REST, hold: float = HOLD_S, gap: float = GAP_S, dip: float = DIP
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rows cut at rests (never merged) and at dips (left to the hierarchy), each sorted."""
     s = speed(Z)
-    slow = s < rest * s.mean()
-    gap = round(REST_GAP_S * fps)
-    for a, b in runs(~slow):  # close short gaps between slow runs
-        if a > 0 and b < len(s) - 1 and b - a + 1 < gap:
-            slow[a : b + 1] = True
-    return runs(slow)
+    n = len(s)
+    moving = float(np.percentile(s, MOVING_PERCENTILE))
+    if moving <= 0:
+        return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
+    resting = _close(s < rest * moving, max(1, round(gap * fps)))
+    long_rest, short = hold * fps, max(1, round(gap * fps))
+    at_rest, brief = [], []
+    for a, b in runs(resting):
+        length = b - a + 1
+        if a == 0 or b == n - 1:  # the take's own resting start or end
+            if length >= long_rest and length < n:
+                at_rest.append(b if a == 0 else a)
+        elif length >= long_rest:
+            at_rest += [a, b]
+        elif length >= short:
+            at_rest.append((a + b) // 2)
+        else:  # too brief to be a stop: a dip like any other
+            brief.append(a + int(np.argmin(s[a : b + 1])))
+    minima, props = signal.find_peaks(-s, prominence=0)
+    prominence = props["prominences"]
+    depth = prominence / np.maximum(s[minima] + prominence, np.finfo(float).tiny)
+    dips = np.union1d(minima[(depth >= dip) & ~resting[minima]], brief)
+    rested = np.unique(np.array(at_rest, dtype=np.int64))
+    rested = rested[(rested > 0) & (rested < n - 1)]
+    return rested, np.setdiff1d(dips, rested).astype(np.int64)
 
 
-def boundaries(
-    Z: np.ndarray, fps: float, *, rest: float = REST, bend: float = BEND, turn: float = TURN, threshold: float = 1.0
-) -> np.ndarray:
-    """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) sampled at ``fps``.
-
-    ``threshold`` replaces the paper's rule (1.0, a right angle) away from bends and holds.
-    """
+def levels(Z: np.ndarray, fps: float, **constants: float) -> np.ndarray:
+    """Every row's level (cosine distance, as :func:`core.hcc.levels`): ``inf`` at rests, the distance at
+    which the hierarchy merges it at dips, 0 elsewhere.  A row is a boundary at ``t`` iff its level is > ``t``."""
+    rested, dips = cues(Z, fps, **constants)
     n = len(Z)
-    if speed(Z).mean() <= 0:
-        return np.empty(0, dtype=np.int64)
-    at_bends = bends(Z, fps, bend)
-    walls, second = np.full(n, threshold), np.full(n, threshold)
-    walls[at_bends], second[at_bends] = -1.0, min(turn, threshold)
-    for a, b in holds(Z, fps, rest):
-        # a hold merges with whatever it touches (its edge rows included) ...
-        walls[a : b + 2] = second[a : b + 2] = 2.0
-        if a > 0 and b < n - 1:  # ... and, between two movements, is cut once in its middle
-            walls[(a + b) // 2] = second[(a + b) // 2] = -1.0
-    first_pass = hcc.clusters(Z, walls)
-    return hcc.boundaries(Z, second, start=[a for a, _ in first_pass])
+    cuts = np.union1d(rested, dips)
+    if cuts.size == 0:
+        return np.zeros(n)
+    return hcc.levels(Z, start=[0, *cuts.tolist()], walls=rested)
+
+
+def boundaries(Z: np.ndarray, fps: float, threshold: float = 1.0, **constants: float) -> np.ndarray:
+    """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) at ``fps``, merging up to ``threshold``."""
+    return np.flatnonzero(levels(Z, fps, **constants) > threshold)

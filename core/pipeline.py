@@ -28,8 +28,8 @@ class Segmentation:
     """
 
     boundaries: np.ndarray
-    #: per boundary, in degrees: for HCC the merge angle above which it disappears; for the other
-    #: methods the angle between the least-squares directions of the primitives on either side
+    #: per boundary, in degrees: for HCC and HCC+ the merge angle above which it disappears (180: never,
+    #: an HCC+ rest); for the baselines the angle between the least-squares directions on either side
     strengths: np.ndarray
     frames: int
     fps: float
@@ -38,7 +38,7 @@ class Segmentation:
     explained_variance: float
     timings: dict[str, float] = field(default_factory=dict)
     trajectory: np.ndarray | None = field(default=None, repr=False)
-    #: HCC's level of every row (cosine distance, see :func:`core.hcc.levels`); None for other methods
+    #: HCC's or HCC+'s level of every row (cosine distance, see :func:`core.hcc.levels`); None for the baselines
     levels: np.ndarray | None = field(default=None, repr=False)
     first_frame: int = 0
 
@@ -65,8 +65,8 @@ class Segmentation:
     def at(self, **changes: Any) -> Segmentation:
         """The same take at another ``merge_angle`` or ``min_length``, without filtering or PCA again.
 
-        HCC reads its cached levels (no clustering at all); the other methods
-        run again on the cached trajectory.
+        HCC and HCC+ read their cached levels (no clustering at all); the
+        baselines run again on the cached trajectory.
         """
         unknown = set(changes) - {"merge_angle", "min_length"}
         if unknown:
@@ -79,20 +79,22 @@ class Segmentation:
 
 
 def _method(Z: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
-    if settings.method == "hcc+":
-        return hccplus.boundaries(Z, fps, threshold=settings.threshold)
     if settings.method == "velocity":
         return baselines.velocity_boundaries(Z)
     return baselines.curvature_boundaries(Z, fps)
+
+
+#: the methods whose every granularity is one comparison with their levels (see :func:`core.hcc.levels`)
+HIERARCHIES = {"hcc": lambda Z, fps: hcc.levels(Z), "hcc+": hccplus.levels}
 
 
 def _cuts(
     Z: np.ndarray, fps: float, settings: Settings, levels: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Boundaries and strengths at ``settings``' granularity (and HCC's levels, computed when not given)."""
-    if settings.method == "hcc":
+    if settings.method in HIERARCHIES:
         if levels is None:
-            levels = hcc.levels(Z)
+            levels = HIERARCHIES[settings.method](Z, fps)
         rows = np.flatnonzero(levels > settings.threshold)
         strengths = angle(levels[rows])
     else:
@@ -137,7 +139,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     """Segment a take given as feature rows (frames x dims) sampled at ``fps``.
 
     ``settings`` (default :class:`Settings`) with any field replaced by a
-    keyword of the same name: ``segment(X, 120, method="hcc+")``.
+    keyword of the same name: ``segment(X, 120, method="hcc")``.
     """
     start = time.perf_counter()
     settings = (settings or Settings()).replace(**overrides)

@@ -16,7 +16,10 @@ import numpy as np
 from .features import REPRESENTATIONS
 
 #: every accepted ``method`` name
-METHODS: tuple[str, ...] = ("hcc", "hcc+", "velocity", "curvature")
+METHODS: tuple[str, ...] = ("hcc+", "hcc", "velocity", "curvature")
+#: each method's merge angle when none is given: the paper's right angle for HCC; for HCC+ the angle
+#: chosen by cross-validation (bench/tune_hccplus.py); the baselines have no hierarchy to merge
+DEFAULT_MERGE_ANGLE: dict[str, float] = {"hcc+": 45.0, "hcc": 90.0, "velocity": 90.0, "curvature": 90.0}
 
 
 def _param(default: Any, label: str, help: str, *, low: float | None = None, high: float | None = None,
@@ -29,10 +32,10 @@ class Settings:
     """How a take is segmented.  Construct with keywords; every value is checked."""
 
     method: str = _param(
-        "hcc",
+        "hcc+",
         "Method",
-        "hcc: the paper's hierarchical cosine clustering; hcc+: HCC that also cuts at bends and holds; "
-        "velocity and curvature: the paper's baselines",
+        "hcc+: the paper's hierarchy over where the body rests or slows down (best on real labels); "
+        "hcc: the paper's hierarchical cosine clustering, exact; velocity and curvature: the paper's baselines",
         choices=METHODS,
     )
     cutoff_hz: float = _param(
@@ -44,9 +47,10 @@ class Settings:
         0.8, "Variance Kept", "Keep the fewest principal components whose cumulative variance reaches this share",
         low=0.05, high=1.0,
     )  # fmt: skip
-    merge_angle: float = _param(
-        90.0, "Granularity (°)", "HCC merges neighbouring primitives while they turn by at most this angle "
-        "(90 is the paper); smaller gives more cuts. HCC only", low=0.0, high=180.0,
+    merge_angle: float | None = _param(
+        None, "Granularity (°)", "Neighbouring primitives merge while they turn by at most this angle; smaller "
+        "gives more cuts. None: the method's own (HCC 90, the paper; HCC+ 45). HCC and HCC+ only",
+        low=0.0, high=180.0,
     )  # fmt: skip
     min_length: float = _param(
         0.0, "Minimum Length (s)", "While a primitive is shorter than this, its weaker end boundary is removed",
@@ -66,6 +70,8 @@ class Settings:
                 if value not in meta["choices"]:
                     raise ValueError(f"unknown {f.name} {value!r}; expected one of {', '.join(meta['choices'])}")
                 continue
+            if value is None and f.default is None:
+                continue
             kind = int if f.type == "int" else float
             if isinstance(value, bool) or not isinstance(value, int | float) or (kind is int and value != int(value)):
                 raise ValueError(f"{f.name} must be {'an integer' if kind is int else 'a number'}, got {value!r}")
@@ -74,9 +80,14 @@ class Settings:
             object.__setattr__(self, f.name, kind(value))
 
     @property
+    def angle(self) -> float:
+        """The merge angle in use: ``merge_angle``, or the method's own when it is None."""
+        return DEFAULT_MERGE_ANGLE[self.method] if self.merge_angle is None else self.merge_angle
+
+    @property
     def threshold(self) -> float:
-        """``merge_angle`` as the cosine distance HCC compares with: ``1 - cos(angle)``, exactly 1 at 90."""
-        return threshold(self.merge_angle)
+        """The merge angle in use as the cosine distance HCC compares with: ``1 - cos(angle)``, exactly 1 at 90."""
+        return threshold(self.angle)
 
     def replace(self, **changes: Any) -> Settings:
         return dataclasses.replace(self, **changes)

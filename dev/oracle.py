@@ -44,26 +44,19 @@ def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.nda
     return np.array([b for _, b in spans[:-1]], dtype=np.int64)
 
 
-def hccplus_boundaries(
-    Z: np.ndarray, fps: float, *, rest: float = 0.12, bend: float = 2.0, turn: float = 0.3, threshold: float = 1.0
-) -> np.ndarray:
-    """HCC+'s rules (``core.hccplus``) written out pass by pass over the literal HCC above.
+def hccplus_boundaries(Z: np.ndarray, fps: float, threshold: float = 1.0) -> np.ndarray:
+    """HCC+ (``core.hccplus``) at one threshold, as the literal HCC above run from its cues.
 
-    The bends and holds are ``core.hccplus``'s own; what this checks is the
-    clustering around them.
+    The rests and dips are ``core.hccplus``'s own; what this checks is that
+    its levels, computed once, give at every threshold what clustering from
+    those starting primitives with that threshold gives.
     """
     from ..core import hccplus
 
-    n = len(Z)
-    if np.linalg.norm(np.gradient(Z, axis=0), axis=1).mean() <= 0:
-        return np.empty(0, dtype=np.int64)
-    first, second = np.full(n, threshold), np.full(n, threshold)
-    for row in hccplus.bends(Z, fps, bend).tolist():
-        first[row] = -1.0  # a wall in the first pass
-        second[row] = min(turn, threshold)  # the turn rule in the second
-    for a, b in hccplus.holds(Z, fps, rest):
-        first[a : b + 2] = second[a : b + 2] = 2.0  # a hold merges with whatever it touches
-        if a > 0 and b < n - 1:
-            first[(a + b) // 2] = second[(a + b) // 2] = -1.0  # and is cut once in its middle
-    walls = boundaries(Z, first)
-    return boundaries(Z, second, start=[0, *walls.tolist()])
+    rested, dips = hccplus.cues(Z, fps)
+    cuts = np.union1d(rested, dips)
+    if cuts.size == 0:
+        return cuts.astype(np.int64)
+    limit = np.full(len(Z), float(threshold))
+    limit[rested] = -1.0  # a rest is never merged
+    return boundaries(Z, limit, start=[0, *cuts.tolist()])

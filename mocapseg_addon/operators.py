@@ -43,8 +43,15 @@ class ArmatureActionMixin:
         return getattr(source, name)
 
     def settings(self, context: bpy.types.Context) -> tuple[core.Settings, dict[str, object]]:
-        """The one place an operator's :class:`core.Settings` and reading options are built."""
+        """The one place an operator's :class:`core.Settings` and reading options are built.
+
+        The panel's granularity belongs to the panel's method: an operator
+        asked for another method and no angle gets that method's own.
+        """
         fields = {name: self.value(context, name) for name in core.settings.FIELDS}
+        own_method = fields["method"] != context.scene.mocapseg.method
+        if own_method and not self.properties.is_property_set("merge_angle"):
+            fields["merge_angle"] = None
         return core.Settings(**fields), {name: self.value(context, name) for name in READ_NAMES}
 
     def detect(self, context: bpy.types.Context) -> core.Segmentation:

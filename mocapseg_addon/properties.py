@@ -13,19 +13,31 @@ from . import live
 
 #: how the panel shows each choice of the enum fields
 LABELS = {
-    "method": {"hcc": "HCC (paper)", "hcc+": "HCC+", "velocity": "Velocity", "curvature": "Curvature"},
+    "method": {"hcc+": "HCC+", "hcc": "HCC (paper)", "velocity": "Velocity", "curvature": "Curvature"},
     "representation": {"quaternion": "Quaternions", "euler": "Euler Angles"},
 }
 
 
+def default(name: str) -> object:
+    """The field's default as a Blender property holds it: no merge angle means the default method's own."""
+    if name == "merge_angle":
+        return core_settings.Settings().angle
+    return core_settings.describe(name)["default"]
+
+
 def _common(name: str) -> dict:
     d = core_settings.describe(name)
-    return {"name": d["label"], "description": d["help"], "default": d["default"]}
+    return {"name": d["label"], "description": d["help"], "default": default(name)}
 
 
-def _enum(name: str):
+def _enum(name: str, **extra):
     items = [(c, LABELS[name][c], "") for c in core_settings.describe(name)["choices"]]
-    return bpy.props.EnumProperty(items=items, **_common(name))
+    return bpy.props.EnumProperty(items=items, **_common(name), **extra)
+
+
+def _method_changed(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
+    """A new method starts from its own merge angle (HCC: the paper's 90, HCC+: 45)."""
+    group.merge_angle = core_settings.DEFAULT_MERGE_ANGLE[group.method]
 
 
 def _float(name: str, **extra):
@@ -104,6 +116,7 @@ READ_NAMES = live.READ_NAMES
 class MocapsegSettings(DetectionProperties, OutputProperties, bpy.types.PropertyGroup):
     """The panel's settings, saved with the scene; moving the granularity re-cuts the last detection."""
 
+    method: _enum("method", update=_method_changed)
     merge_angle: _float("merge_angle", update=live.regranulate)
     min_length: _float("min_length", update=live.regranulate)
 

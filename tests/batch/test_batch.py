@@ -284,5 +284,6 @@ def test_options_are_the_settings_fields_with_their_defaults() -> None:
     for name in core.settings.FIELDS:
         flag = "--" + name.replace("_", "-")
         assert flag in help_text
-        assert f"(default: {core.settings.describe(name)['default']})" in help_text
+        default = core.settings.describe(name)["default"]
+        assert f"(default: {'the method' + chr(39) + 's own' if default is None else default})" in help_text
     assert "Exit status: 0" in help_text

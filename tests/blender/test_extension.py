@@ -83,7 +83,8 @@ def test_properties_are_the_settings_fields(ext) -> None:
                 assert [i.identifier for i in prop.enum_items] == list(want["choices"])
                 assert prop.default == want["default"]
             else:
-                assert prop.default == pytest.approx(want["default"])
+                default = ext.core.Settings().angle if name == "merge_angle" else want["default"]
+                assert prop.default == pytest.approx(default)
                 assert (prop.hard_min, prop.hard_max) == pytest.approx((want["low"], want["high"]))
     assert bpy.types.MOCAPSEG_PT_view3d.bl_category == bpy.types.MOCAPSEG_PT_dopesheet.bl_category == "MoCap Seg"
 
@@ -139,15 +140,26 @@ def test_operator_parameters_override_the_panel(ext, fresh) -> None:
     assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
 
 
-def test_hcc_plus_from_the_panel_setting(ext, fresh) -> None:
+def test_the_papers_hcc_from_the_panel_setting_with_its_own_angle(ext, fresh) -> None:
     obj = import_bvh("131_03.bvh")
-    fresh.mocapseg.method = "hcc+"
+    assert (fresh.mocapseg.method, fresh.mocapseg.merge_angle) == ("hcc+", 45.0)
+    fresh.mocapseg.method = "hcc"
+    assert fresh.mocapseg.merge_angle == 90.0  # the paper's right angle comes with the paper's method
     features, first = reference_features(ext, obj)
-    seg = ext.core.segment(features, scene_fps(fresh), method="hcc+")
+    seg = ext.core.segment(features, scene_fps(fresh), method="hcc")
+    assert seg.settings.angle == 90.0
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
     labels = {i.identifier: i.name for i in fresh.mocapseg.bl_rna.properties["method"].enum_items}
     assert labels["hcc"] == "HCC (paper)" and labels["hcc+"] == "HCC+"
+
+
+def test_an_operator_asked_for_another_method_uses_that_methods_angle(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    features, first = reference_features(ext, obj)
+    seg = ext.core.segment(features, scene_fps(fresh), method="hcc")
+    assert bpy.ops.mocapseg.detect_boundaries(method="hcc") == {"FINISHED"}
+    assert sorted(m.frame for m in fresh.timeline_markers) == (seg.boundaries + first).tolist()
 
 
 def test_user_markers_survive_and_reruns_replace_only_ours(fresh) -> None:

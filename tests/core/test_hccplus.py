@@ -1,4 +1,4 @@
-"""HCC+ fixes what the benchmark shows HCC missing, and stays a well-formed segmentation."""
+"""HCC+ cuts where the body rests or slows between movements, and is the paper's hierarchy from there."""
 
 from __future__ import annotations
 
@@ -11,58 +11,92 @@ from hypothesis import strategies as st
 
 from mocapseg import core
 from mocapseg.core import features, hcc, hccplus, lowpass
+from mocapseg.core.settings import threshold
 from mocapseg.dev import bvh, oracle
 from testdata import DATA
 
 FPS = 60.0
 
 
-def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0) -> tuple[np.ndarray, list[int]]:
-    """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between them.
+def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=30) -> tuple[np.ndarray, list[int]]:
+    """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between two strokes.
 
-    Half a second of rest at both ends keeps the filter's edge ringing out of the strokes.
+    ``lead`` frames of rest at both ends (half a second by default, too short
+    to be cut) keep the filter's edge ringing out of the strokes.  The truth:
+    the middle of each hold, or where two strokes touch.
     """
     s = np.linspace(0, 1, frames, endpoint=False)
     tau = 10 * s**3 - 15 * s**4 + 6 * s**5
     points = np.asarray(points, dtype=float)
-    pad = int(FPS / 2)
-    parts, truth, t = [np.repeat(points[:1], pad, axis=0)], [], pad
-    for p0, p1 in itertools.pairwise(points):
+    parts, truth, t = [np.repeat(points[:1], lead, axis=0)], [], lead
+    for i, (p0, p1) in enumerate(itertools.pairwise(points)):
         parts.append(p0 + tau[:, None] * (p1 - p0))
         t += frames
-        if hold:
+        if hold and i < len(points) - 2:
             parts.append(np.repeat(p1[None], hold, axis=0))
             truth.append(t + hold // 2)
             t += hold
         else:
             truth.append(t)
-    parts.append(np.repeat(points[-1:], pad, axis=0))
+    parts.append(np.repeat(points[-1:], lead, axis=0))
     Z = np.concatenate(parts)
     Z += np.random.default_rng(seed).normal(scale=noise, size=Z.shape)
-    return lowpass.lowpass(Z, FPS, 3.0, 5), truth[:-1]
+    return lowpass.lowpass(Z, FPS, 3.0, 5), truth[:-1]  # the last stroke's end is the take's
 
 
-def test_a_hold_is_cut_once_where_hcc_cuts_it_to_pieces() -> None:
-    Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (0, 1, 0.2), (1, 1, 1)], hold=30, noise=1e-3)
+def overlapping(turn_degrees: float, overlap: float = 0.3, frames: int = 60) -> tuple[np.ndarray, int]:
+    """Two unit strokes, the second starting ``overlap`` of a stroke before the first ends, turned by
+    ``turn_degrees``: the body slows between them but never stops.  Returns the path and the overlap's middle."""
+    a = np.radians(turn_degrees)
+    steps = np.array([[1.0, 0.0], [np.cos(a), np.sin(a)]])
+    starts = [30, 30 + round(frames * (1 - overlap))]
+    n = starts[1] + frames + 30
+    t = np.arange(n)[:, None]
+    Z = sum(d * np.clip((tau := np.clip((t - s0) / frames, 0, 1)) ** 3 * (10 - 15 * tau + 6 * tau**2), 0, 1)
+            for d, s0 in zip(steps, starts))  # fmt: skip
+    return lowpass.lowpass(Z, FPS, 3.0, 5), (starts[1] + starts[0] + frames) // 2
+
+
+def test_a_short_hold_is_cut_once_in_its_middle_where_hcc_cuts_it_to_pieces() -> None:
+    Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (0, 1, 0.2), (1, 1, 1)], hold=12, noise=1e-3)
     plain = hcc.boundaries(Z)
     plus = hccplus.boundaries(Z, FPS)
-    assert len(plain) > 2 * len(truth)  # the noise at rest points anywhere
-    assert len(plus) == len(truth)
+    assert len(plain) > len(truth)
     np.testing.assert_allclose(plus, truth, atol=3)
 
 
-def test_turns_below_ninety_degrees_are_found_at_bends() -> None:
-    # three strokes, each turning 60 degrees from the last: HCC merges them all
-    angles = np.radians([0, 60, 120])
-    points = np.cumsum(np.r_[[[0, 0]], np.c_[np.cos(angles), np.sin(angles)]], axis=0)
-    Z, truth = min_jerk_path(points, frames=80)
-    plain = hcc.boundaries(Z)
-    assert np.abs(plain - truth[0]).min() > 10  # HCC merges the first two strokes
-    np.testing.assert_allclose(hccplus.boundaries(Z, FPS), truth, atol=3)
+def test_a_long_hold_is_a_primitive_cut_where_the_body_stops_and_starts_and_never_inside() -> None:
+    hold = 90  # 1.5 s
+    Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], hold=hold, noise=1e-3)
+    stop, start = truth[0] - hold // 2, truth[0] + hold // 2
+    plus = hccplus.boundaries(Z, FPS)
+    assert len(plus) == 2, plus
+    np.testing.assert_allclose(plus, [stop, start], atol=6)
+    seg = core.segment(Z, FPS)  # the default method, with the strength of each cut
+    np.testing.assert_array_equal(seg.boundaries, plus)
+    np.testing.assert_array_equal(seg.strengths, [180.0, 180.0])  # a rest never merges
+
+
+def test_a_long_rest_at_the_start_is_cut_where_the_motion_starts_a_short_one_not() -> None:
+    long, _ = min_jerk_path([(0, 0), (1, 0)], lead=90)
+    short, _ = min_jerk_path([(0, 0), (1, 0)], lead=20)
+    cuts = hccplus.boundaries(long, FPS)
+    assert len(cuts) == 2 and abs(cuts[0] - 90) <= 6 and abs(cuts[1] - 150) <= 6
+    assert hccplus.boundaries(short, FPS).size == 0
+
+
+def test_a_dip_between_movements_that_turn_is_cut_one_that_goes_on_merges() -> None:
+    turning, middle = overlapping(120.0)
+    np.testing.assert_allclose(hccplus.boundaries(turning, FPS), [middle], atol=4)
+    onwards, middle = overlapping(20.0, overlap=0.15)
+    rested, dips = hccplus.cues(onwards, FPS)
+    assert rested.size == 0 and np.abs(dips - middle).min() <= 4  # the body slows there ...
+    assert hccplus.boundaries(onwards, FPS, threshold=threshold(45.0)).size == 0  # ... but goes on the same way
+    assert np.abs(hccplus.boundaries(onwards, FPS, threshold=threshold(10.0)) - middle).min() <= 4
 
 
 def test_straight_motion_and_rest_give_nothing() -> None:
-    Z, _ = min_jerk_path([(0, 0), (3, 0)], frames=200)
+    Z, _ = min_jerk_path([(0, 0), (3, 0)], frames=200, lead=10)
     assert hccplus.boundaries(Z, FPS).size == 0
     assert hccplus.boundaries(np.zeros((50, 3)), FPS).size == 0
 
@@ -84,15 +118,22 @@ def test_is_a_method_of_segment() -> None:
         core.segment(Z, FPS, method="hcc++")
 
 
-@pytest.mark.parametrize("name", ["131_03", "131_02"])
-def test_equals_its_rules_written_out_over_the_literal_hcc_on_long_takes(name: str) -> None:
+@pytest.mark.parametrize("name", ["131_03", "131_02", "01_01"])
+def test_its_levels_equal_the_literal_hcc_from_its_cues_at_every_threshold(name: str) -> None:
     take = bvh.read(DATA / f"{name}.bvh")
     seg = core.segment(features.stack(take.bones()), take.fps, method="hcc+")
     Z = seg.trajectory
     assert len(Z) > 1000
-    np.testing.assert_array_equal(seg.boundaries, oracle.hccplus_boundaries(Z, take.fps))
-    for threshold in (0.5, 1.5):
+    np.testing.assert_array_equal(seg.boundaries, oracle.hccplus_boundaries(Z, take.fps, threshold(45.0)))
+    for angle in (10.0, 30.0, 60.0, 90.0, 150.0):
         np.testing.assert_array_equal(
-            hccplus.boundaries(Z, take.fps, threshold=threshold),
-            oracle.hccplus_boundaries(Z, take.fps, threshold=threshold),
+            seg.at(merge_angle=angle).boundaries, oracle.hccplus_boundaries(Z, take.fps, threshold(angle))
         )
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), n=st.integers(3, 600), k=st.integers(1, 3), t=st.floats(0.0, 2.0))
+def test_its_levels_equal_the_literal_hcc_on_random_walks(seed: int, n: int, k: int, t: float) -> None:
+    walk = np.cumsum(np.random.default_rng(seed).normal(size=(n, k)), axis=0)
+    Z = lowpass.lowpass(walk, FPS, 3.0, 5)
+    np.testing.assert_array_equal(hccplus.boundaries(Z, FPS, threshold=t), oracle.hccplus_boundaries(Z, FPS, t))

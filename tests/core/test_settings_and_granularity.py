@@ -24,12 +24,17 @@ def take():
     return features.stack(t.bones()), t.fps
 
 
-def test_defaults_are_the_papers() -> None:
+def test_defaults_are_the_papers_but_the_method_and_its_angle() -> None:
     s = Settings()
     assert (s.method, s.cutoff_hz, s.filter_order, s.variance, s.merge_angle, s.min_length) == (
-        "hcc", 3.0, 5, 0.8, 90.0, 0.0
+        "hcc+", 3.0, 5, 0.8, None, 0.0
     )
-    assert s.threshold == 1.0  # exactly the paper's right angle, not 1 - cos(pi / 2) rounded
+    assert s.angle == 45.0
+    paper = Settings(method="hcc")
+    assert paper.angle == 90.0
+    assert paper.threshold == 1.0  # exactly the paper's right angle, not 1 - cos(pi / 2) rounded
+    assert s.replace(method="hcc") == paper  # no angle given: each method its own
+    assert Settings(merge_angle=60.0).replace(method="hcc").angle == 60.0
 
 
 @pytest.mark.parametrize(
@@ -57,7 +62,7 @@ def test_ranges_and_help_come_with_each_field() -> None:
     for name in core.settings.FIELDS:
         d = describe(name)
         assert d["label"] and d["help"]
-        assert d["choices"] or d["low"] <= d["default"] <= d["high"]
+        assert d["choices"] or d["default"] is None or d["low"] <= d["default"] <= d["high"]
 
 
 def test_settings_and_keyword_overrides_are_the_same_thing(take) -> None:
@@ -74,19 +79,23 @@ def test_settings_and_keyword_overrides_are_the_same_thing(take) -> None:
 @given(merge_angle=st.floats(0.0, 180.0))
 def test_any_merge_angle_is_the_oracle_at_that_threshold(take, merge_angle: float) -> None:
     X, fps = take
-    seg = segment(X[::3], fps / 3)
+    seg = segment(X[::3], fps / 3, method="hcc")
     at = seg.at(merge_angle=merge_angle)
     np.testing.assert_array_equal(at.boundaries, oracle.boundaries(seg.trajectory, threshold(merge_angle)))
-    np.testing.assert_array_equal(at.boundaries, segment(X[::3], fps / 3, merge_angle=merge_angle).boundaries)
+    fresh = segment(X[::3], fps / 3, method="hcc", merge_angle=merge_angle)
+    np.testing.assert_array_equal(at.boundaries, fresh.boundaries)
 
 
-def test_strengths_are_the_angle_above_which_each_boundary_disappears(take) -> None:
+@pytest.mark.parametrize("method", ["hcc", "hcc+"])
+def test_strengths_are_the_angle_above_which_each_boundary_disappears(take, method: str) -> None:
     X, fps = take
-    seg = segment(X, fps, merge_angle=30.0)
+    seg = segment(X, fps, method=method, merge_angle=30.0)
     assert seg.strengths.shape == seg.boundaries.shape and np.all(seg.strengths > 30.0)
-    for row, strength in zip(seg.boundaries[::10].tolist(), seg.strengths[::10].tolist()):
-        assert row in seg.at(merge_angle=strength - 1e-6).boundaries
-        assert row not in seg.at(merge_angle=strength + 1e-6).boundaries
+    step = 10 if method == "hcc" else 1
+    for row, strength in zip(seg.boundaries[::step].tolist(), seg.strengths[::step].tolist()):
+        assert row in seg.at(merge_angle=min(strength - 1e-6, 180.0)).boundaries
+        if strength < 180.0:  # 180: an HCC+ rest, which no angle merges
+            assert row not in seg.at(merge_angle=strength + 1e-6).boundaries
     # fewer cuts as the angle grows, each set inside the last
     previous = set(seg.boundaries.tolist())
     for a in (45.0, 90.0, 120.0, 170.0):

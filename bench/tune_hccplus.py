@@ -1,0 +1,97 @@
+"""How HCC+'s constants were chosen, and what that choice scores on data it did not see.
+
+    .venvs/dev/bin/python bench/tune_hccplus.py
+
+The constants (``core.hccplus``: REST, HOLD_S, DIP, GAP_S, and the default
+merge angle) are chosen on two things at once: the real labels
+(bench/labels.py, rotation-like features) and the synthetic tuning seeds
+(bench/synthetic.py, ``TUNE_SEEDS``, never scored).  Of the grid points whose
+worst F1 over the synthetic regimes is at least ``FLOOR``, the one with the
+best pooled F1 on the labelled recordings wins (all at 1/6 s): labels alone
+would trade any regime away for a few labelled cuts.
+
+Nested cross-validation: for each recording in turn, the grid point best on
+the other eight (with the tuning seeds) is scored on the one left out; the
+pooled held-out F1 is what the choice is worth on a new recording.  The
+shipped constants are the grid point best on all nine.
+"""
+
+from __future__ import annotations
+
+import itertools
+
+import labels
+import numpy as np
+import synthetic
+
+from mocapseg import core
+from mocapseg.core import hccplus
+from mocapseg.core.settings import threshold
+from mocapseg.dev import evaluate
+
+#: the lowest F1 a grid point may score in any synthetic regime
+FLOOR = 0.92
+GRID = {
+    "rest": (0.1, 0.115, 0.13, 0.145, 0.16),
+    "hold": (0.55, 0.6, 0.65, 0.7),
+    "dip": (0.25, 0.3, 0.35, 0.4, 0.45),
+    "gap": (0.05, 0.1),
+    "merge_angle": (30.0, 45.0, 60.0, 90.0),
+}
+
+
+def points() -> list[dict[str, float]]:
+    return [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
+
+
+def cut(Z: np.ndarray, fps: float, point: dict[str, float]) -> np.ndarray:
+    constants = {k: v for k, v in point.items() if k != "merge_angle"}
+    return np.flatnonzero(hccplus.levels(Z, fps, **constants) > threshold(point["merge_angle"]))
+
+
+def synthetic_worst(takes, point) -> float:
+    """The lowest mean F1 over the regimes."""
+    per: dict[str, list[float]] = {}
+    for take, Z in takes:
+        found = cut(Z, take.fps, point)
+        match = evaluate.match(found, take.truth, evaluate.frames_tolerance(take.fps))
+        per.setdefault(take.regime, []).append(match.f1)
+    return min(np.mean(v) for v in per.values())
+
+
+def main() -> None:
+    recordings = labels.load()
+    label_Z = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
+    takes = []
+    for regime in synthetic.REGIMES:
+        for seed in synthetic.TUNE_SEEDS:
+            take = synthetic.generate(regime, seed)
+            takes.append((take, core.segment(take.features, take.fps).trajectory))
+    grid = points()
+    worst = np.array([synthetic_worst(takes, p) for p in grid])
+    cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
+    tolerance = labels.TOLERANCES[0]
+
+    def objective(g: int, train: list[int]) -> float:
+        f1 = labels.pooled([cuts[g][j] for j in train], [recordings[j] for j in train], tolerance)[2]
+        return f1 if worst[g] >= FLOOR else worst[g] - 1.0
+
+    held, chosen = [], []
+    everyone = list(range(len(recordings)))
+    for i in everyone:
+        train = [j for j in everyone if j != i]
+        best = max(range(len(grid)), key=lambda g: objective(g, train))
+        held.append(cuts[best][i])
+        chosen.append(best)
+    p, r, f, rate = labels.pooled(held, recordings, tolerance)
+    print(f"nested leave-one-recording-out, rotation-like, 1/6 s: precision {p:.3f} recall {r:.3f} F1 {f:.3f} "
+          f"({rate:.2f} boundaries/s)")  # fmt: skip
+    for g in sorted(set(chosen)):
+        print(f"  chosen in {chosen.count(g)} folds: {grid[g]} (worst synthetic regime {worst[g]:.3f})")
+    best = max(range(len(grid)), key=lambda g: objective(g, everyone))
+    f_all = labels.pooled(cuts[best], recordings, tolerance)[2]
+    print(f"on all nine: {grid[best]}: labels F1 {f_all:.3f}, worst synthetic regime {worst[best]:.3f}")
+
+
+if __name__ == "__main__":
+    main()

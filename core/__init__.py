@@ -13,6 +13,29 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.settings`  every parameter, its default and range, once
 - :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity after the fact
+
+The default method is HCC+ (``method="hcc+"``); ``method="hcc"`` is the
+paper, exact.  What each of HCC+'s cues contributes, measured by switching
+it off (``make bench``; README, "What each cue adds"; F1 at 1/6 s on the
+nine labelled recordings / worst of the nine synthetic regimes):
+
+- the paper's HCC alone: 0.330 / 0.386.  It cuts every hold to pieces (the
+  velocity at rest points anywhere) and never where movements hand over
+  at less than a right angle;
+- rests, each cut at both ends when 0.65 s or longer, once when shorter:
+  0.691 / 0.639.  People label where a pause begins and where it ends;
+  cut once, rests give 0.311 on the labels and 0 on long holds;
+- dips, the body slowing between two movements without stopping: the
+  co-articulated regimes (0.639 -> 0.927 at the worst) for 0.07 of the
+  labels' precision, since a hand also slows within one labelled reach;
+- the hierarchy over those primitives at 45 degrees merges the dips across
+  which the movement goes on the same way: 0.619 -> 0.636 on the labels,
+  at 0.001 of the worst regime.  The paper's 90 degrees merges too much
+  where movements hand over at 60-90 degrees (0.878 at the worst).
+
+With its constants chosen inside each fold (bench/tune_hccplus.py) HCC+
+scores 0.617 on recordings it was not tuned on, the paper's best method
+(curvature) 0.549.
 """
 
 from . import baselines, cosine, features, hcc, hccplus, lowpass, pca

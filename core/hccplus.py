@@ -26,10 +26,10 @@ does):
   on either side go the same way, which is a hand slowing within one reach.
 
 Each boundary's strength is the merge angle above which it disappears
-(180 for rests).  The ablation in the README shows what each cue adds on the
-real labels and the synthetic regimes.  Constants were chosen by
-leave-one-recording-out cross-validation on the labels together with the
-synthetic tuning seeds (bench/labels.py, bench/run.py).
+(180 for rests).  What each cue adds is in :mod:`core`'s docstring and the
+README's ablation.  The constants and the 45-degree default were chosen on
+the real labels together with the synthetic tuning seeds, and scored by
+nested leave-one-recording-out cross-validation (bench/tune_hccplus.py).
 """
 
 from __future__ import annotations

@@ -287,3 +287,25 @@ def test_options_are_the_settings_fields_with_their_defaults() -> None:
         default = core.settings.describe(name)["default"]
         assert f"(default: {'the method' + chr(39) + 's own' if default is None else default})" in help_text
     assert "Exit status: 0" in help_text
+
+
+def test_the_readme_batch_lines_run_as_written(tmp_path) -> None:
+    """Each ``.venvs/dev/bin/python -m mocapseg_batch`` line of the README's Batch section, from a folder
+    holding ``takes/`` (two bundled takes) and ``more/take.bvh``, with this venv's Python."""
+    text = (ROOT / "README.md").read_text()
+    section = text[text.index("## Batch") :]
+    block = section[section.index("```sh") + 5 : section.index("```", section.index("```sh") + 5)]
+    lines = [line.split()[1:] for line in block.splitlines() if line.startswith(".venvs/dev/bin/python -m")]
+    assert len(lines) == 2
+    (tmp_path / "takes").mkdir()
+    (tmp_path / "more").mkdir()
+    for name in ("12_01", "13_32"):
+        shutil.copy(DATA / f"{name}.bvh", tmp_path / "takes" / f"{name}.bvh")
+    shutil.copy(DATA / "13_32.bvh", tmp_path / "more" / "take.bvh")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    for argv in lines:
+        proc = subprocess.run([sys.executable, *argv], cwd=tmp_path, capture_output=True, text=True, env=env)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+    assert set(rows(tmp_path / "out")) == {"12_01", "13_32", "take"}  # a file given by itself: its name
+    assert strict(tmp_path / "out" / "12_01.json")["parameters"]["method"] == "hcc"
+    assert (tmp_path / "clips" / "13_32.gltf").exists() and (tmp_path / "clips" / "13_32.fbx").exists()

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import bpy
 import numpy as np
@@ -108,6 +108,7 @@ class Keys:
     """Every attribute of every key of one F-curve, as arrays (floats as Blender stores them, float32)."""
 
     values: dict[str, np.ndarray]
+    _as_added: frozenset[str] | None = field(default=None, repr=False)
 
     @classmethod
     def read(cls, fcurve: bpy.types.FCurve) -> Keys:
@@ -122,6 +123,14 @@ class Keys:
 
     def __len__(self) -> int:
         return len(self.values["co"])
+
+    def as_added(self, fresh: dict[str, np.ndarray] | None) -> frozenset[str]:
+        """The attributes every key holds at the value a freshly added key has (none without ``fresh``)."""
+        if fresh is None:
+            return frozenset()
+        if self._as_added is None:
+            self._as_added = frozenset(a for a, v in self.values.items() if a != "co" and np.all(v == fresh[a][0]))
+        return self._as_added
 
     @functools.cached_property
     def times(self) -> np.ndarray:
@@ -202,28 +211,52 @@ def _with_cut(keys: dict, frame: int, value: float) -> dict:
     return {attr: np.insert(v, after, new[attr], axis=0) for attr, v in keys.items()}
 
 
+def fresh_key(fcurve: bpy.types.FCurve) -> dict[str, np.ndarray]:
+    """What a key added with ``keyframe_points.add`` holds, attribute by attribute (``fcurve`` must be empty).
+
+    Read from Blender rather than written down: the defaults follow the
+    user's preferences and the version.
+    """
+    points = fcurve.keyframe_points
+    points.add(1)
+    try:
+        return Keys.read(fcurve).values
+    finally:
+        points.clear()
+
+
 def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shift: float,
-                ends: tuple[float, float]) -> None:  # fmt: skip
+                ends: tuple[float, float], fresh: dict[str, np.ndarray] | None = None) -> None:  # fmt: skip
     """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]``, moved by ``shift`` frames.
 
     Every attribute of the kept keys is written as it was, and no handle is
     recalculated, so the piece plays exactly as the source over its frames.
     Where no key sits on ``first`` or ``last`` one is added there
     (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
+    An attribute every key of the curve has at ``fresh``'s value (what
+    ``keyframe_points.add`` makes, :func:`fresh_key`) is left as added: on
+    long takes the writes, not the keys, are what a split costs.
     """
     whole = keys.values
     times = keys.times
-    lo, hi = int(np.searchsorted(times, first, "left")), int(np.searchsorted(times, last, "right"))
-    around = slice(max(lo - 1, 0), min(hi + 1, len(times)))  # the keys inside and one beyond each end
-    part = {attr: v[around].copy() for attr, v in whole.items()}
-    part = _with_cut(_with_cut(part, first, ends[0]), last, ends[1])
-    inside = (part["co"][:, 0] >= first) & (part["co"][:, 0] <= last)
-    part = {attr: v[inside] for attr, v in part.items()}
-    offset = np.array([shift, 0], dtype=np.float32)
-    for attr in ("co", "handle_left", "handle_right"):
-        part[attr] = part[attr] + offset
+    n = len(times)
+    # searched as float32, the keys' own type: a Python number would convert every key time, every call
+    lo, hi = int(times.searchsorted(np.float32(first), "left")), int(times.searchsorted(np.float32(last), "right"))
+    if lo < hi and times[lo] == first and times[hi - 1] == last:  # keys on both cuts: the keys as they are
+        as_added = keys.as_added(fresh) - ({"handle_left", "handle_right"} if shift else set())  # moved: written
+        part = {attr: v[lo:hi] for attr, v in whole.items() if attr not in as_added}
+    else:
+        around = slice(max(lo - 1, 0), min(hi + 1, n))  # the keys inside and one beyond each end
+        part = {attr: v[around].copy() for attr, v in whole.items()}
+        part = _with_cut(_with_cut(part, first, ends[0]), last, ends[1])
+        inside = (part["co"][:, 0] >= first) & (part["co"][:, 0] <= last)
+        part = {attr: v[inside] for attr, v in part.items()}
+    if shift:
+        offset = np.array([shift, 0], dtype=np.float32)
+        for attr in ("co", "handle_left", "handle_right"):
+            part[attr] = part[attr] + offset
     points = fcurve.keyframe_points
     points.clear()
     points.add(len(part["co"]))
     for attr, v in part.items():
-        points.foreach_set(attr, np.ascontiguousarray(v).ravel())
+        points.foreach_set(attr, v.ravel())

@@ -24,7 +24,8 @@ from . import split as split_module
 from .action_io import ActionError
 
 __all__ = [
-    "ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "split", "split_steps", "write_markers"
+    "ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "segment_steps", "split",
+    "split_steps", "write_markers",
 ]
 
 #: the scene property recording every marker this add-on made, and for which take
@@ -52,6 +53,25 @@ def segment(
     keyword of the same name.  ``bones`` is ``"ALL"`` or ``"SELECTED"``;
     ``fps`` of 0 takes the scene's frame rate, and a negative or NaN one is an error.
     """
+    return pose_features.drain(segment_steps(obj, settings, bones=bones, include_root_location=include_root_location,
+                                             fps=fps, scene=scene, **overrides))  # fmt: skip
+
+
+def segment_steps(
+    obj: bpy.types.Object,
+    settings: core.Settings | None = None,
+    *,
+    bones: str = "ALL",
+    include_root_location: bool = False,
+    fps: float = 0.0,
+    scene: bpy.types.Scene | None = None,
+    **overrides: object,
+) -> Generator[tuple[int, int], None, core.Segmentation]:
+    """:func:`segment` in steps (one per bone read, then the segmentation): yields ``(done, total)``.
+
+    Nothing in the scene changes, so closing it between steps (Esc) leaves
+    everything as it was.
+    """
     try:
         settings = (settings or core.Settings()).replace(**overrides)
     except (TypeError, ValueError) as exc:
@@ -59,10 +79,18 @@ def segment(
     if not math.isfinite(fps) or fps < 0:
         raise ActionError(f"fps must be 0 (the scene's rate) or a positive number, got {fps}")
     start = time.perf_counter()
-    take = pose_features.read(
+    reading = pose_features.read_steps(
         obj, bones=bones, representation=settings.representation, include_root_location=include_root_location
     )
+    while True:
+        try:
+            done, total = next(reading)
+        except StopIteration as finished:
+            take = finished.value
+            break
+        yield done, total + 1
     read_s = time.perf_counter() - start
+    yield total, total + 1
     rate = fps or scene_fps(scene or bpy.context.scene)
     try:
         seg = core.segment(take.features, rate, settings)

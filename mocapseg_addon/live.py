@@ -49,6 +49,11 @@ def cached(obj: bpy.types.Object | None, settings: core.Settings, reading: dict,
     return seg
 
 
+def method_changed(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
+    """Property update of the panel's Method: a new method starts from its own merge angle (HCC 90, HCC+ 45)."""
+    group.merge_angle = core.settings.DEFAULT_MERGE_ANGLE[group.method]
+
+
 def regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
     """Property update of the panel's Granularity and Minimum Length: re-cut the cached detection."""
     obj = context.active_object

@@ -7,7 +7,14 @@ import bpy
 from .. import core
 from . import api, live
 from .action_io import ActionError, all_fcurves, frame_range
-from .properties import MARKER_PREFIX, READ_NAMES, DetectionProperties, GranularityProperties, OutputProperties
+from .properties import (
+    MARKER_PREFIX,
+    READ_NAMES,
+    DetectionProperties,
+    GranularityProperties,
+    MethodProperties,
+    OutputProperties,
+)
 
 
 def problem(context: bpy.types.Context) -> str | None:
@@ -69,8 +76,100 @@ def summary(seg: core.Segmentation) -> str:
     )
 
 
+class Stepped:
+    """An operator whose work is a generator of ``(done, total)`` steps (``self._run``, set by ``start``).
+
+    From a script, the redo panel or background Blender it runs at once with
+    progress in the window manager; from the panel it runs a few steps per
+    timer tick with progress in the status bar, and Esc closes the generator
+    between two steps (which undoes whatever it made) and cancels.
+    """
+
+    #: the status-bar text while running, with ``{done}`` and ``{total}``
+    status = ""
+    #: reported when Esc cancels
+    cancelled = ""
+
+    def start(self, context: bpy.types.Context) -> None:
+        raise NotImplementedError
+
+    def finish(self, context: bpy.types.Context, result) -> set[str]:
+        raise NotImplementedError
+
+    def step(self, budget_s: float):
+        """Run steps for about ``budget_s`` seconds; the generator's value when it is done, else None."""
+        deadline = time.perf_counter() + budget_s
+        try:
+            while time.perf_counter() < deadline:
+                self._done, self._total = next(self._run)
+        except StopIteration as finished:
+            return finished.value
+        return None
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        wm = context.window_manager
+        try:
+            self.start(context)
+            wm.progress_begin(0, self._total)
+            try:
+                result = None
+                while result is None:
+                    result = self.step(0.1)
+                    wm.progress_update(self._done)
+            finally:
+                wm.progress_end()
+            return self.finish(context, result)
+        except ActionError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+
+    def invoke(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
+        if context.window is None:
+            return self.execute(context)
+        try:
+            self.start(context)
+        except ActionError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        wm = context.window_manager
+        wm.progress_begin(0, self._total)
+        self._timer = wm.event_timer_add(0.001, window=context.window)
+        wm.modal_handler_add(self)
+        return {"RUNNING_MODAL"}
+
+    def modal(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
+        if event.type in {"ESC", "RIGHTMOUSE"}:
+            self._run.close()
+            self.end(context)
+            self.report({"WARNING"}, self.cancelled)
+            return {"CANCELLED"}
+        if event.type != "TIMER":
+            return {"RUNNING_MODAL"}
+        try:
+            result = self.step(0.05)
+            context.window_manager.progress_update(self._done)
+            context.workspace.status_text_set(self.status.format(done=self._done, total=self._total))
+            if result is None:
+                return {"RUNNING_MODAL"}
+            self.end(context)
+            return self.finish(context, result)
+        except ActionError as exc:
+            self.end(context)
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+
+    def end(self, context: bpy.types.Context) -> None:
+        if getattr(self, "_timer", None) is None:
+            return
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        self._timer = None
+        wm.progress_end()
+        context.workspace.status_text_set(None)
+
+
 class MOCAPSEG_OT_detect_boundaries(
-    ArmatureActionMixin, DetectionProperties, GranularityProperties, bpy.types.Operator
+    ArmatureActionMixin, Stepped, MethodProperties, DetectionProperties, GranularityProperties, bpy.types.Operator
 ):
     """Find motion-primitive boundaries in the active armature's action and mark each with a timeline marker"""
 
@@ -80,24 +179,32 @@ class MOCAPSEG_OT_detect_boundaries(
 
     marker_prefix: MARKER_PREFIX
 
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        try:
-            seg = self.detect(context)
-        except ActionError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        try:
-            api.write_markers(context.scene, seg, self.value(context, "marker_prefix"), context.active_object)
-        except ActionError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        live.show(context, context.active_object, seg)
+    status = "Detecting: {done} of {total} steps (Esc to cancel)"
+    cancelled = "Detect cancelled: nothing was changed"
+
+    def start(self, context: bpy.types.Context) -> None:
+        """Bone by bone, then the segmentation; the markers are written only when it is all done."""
+        self._settings, self._reading = self.settings(context)
+        self._run = api.segment_steps(context.active_object, self._settings, scene=context.scene, **self._reading)
+        self._done, self._total = 0, 1
+
+    def finish(self, context: bpy.types.Context, seg: core.Segmentation) -> set[str]:
+        obj = context.active_object
+        live.remember(obj, seg, self._settings, self._reading, context.scene)
+        api.write_markers(context.scene, seg, self.value(context, "marker_prefix"), obj)
+        live.show(context, obj, seg)
         self.report({"INFO"}, summary(seg))
         return {"FINISHED"}
 
 
 class MOCAPSEG_OT_split_action(
-    ArmatureActionMixin, DetectionProperties, GranularityProperties, OutputProperties, bpy.types.Operator
+    ArmatureActionMixin,
+    Stepped,
+    MethodProperties,
+    DetectionProperties,
+    GranularityProperties,
+    OutputProperties,
+    bpy.types.Operator,
 ):
     """Make one new action per motion primitive, cut at the markers (or at a fresh detection)"""
 
@@ -114,7 +221,10 @@ class MOCAPSEG_OT_split_action(
         default="MARKERS",
     )
 
-    def start(self, context: bpy.types.Context):
+    status = "Splitting: {done} of {total} primitives (Esc to cancel)"
+    cancelled = "Split cancelled: nothing was made"
+
+    def start(self, context: bpy.types.Context) -> None:
         """The split as steps (see ``split.steps``), its first primitive made; or ActionError before anything."""
         obj = context.active_object
         out = {name: self.value(context, name) for name in OutputProperties.__annotations__}
@@ -127,16 +237,6 @@ class MOCAPSEG_OT_split_action(
                                     start_at_one=out["start_at_one"], nla=out["nla"])  # fmt: skip
         self._done, self._total = next(self._run)  # the checks, the reading, and the first primitive
 
-    def step(self, budget_s: float):
-        """Make primitives for about ``budget_s`` seconds; the primitives when all are made, else None."""
-        deadline = time.perf_counter() + budget_s
-        try:
-            while time.perf_counter() < deadline:
-                self._done, self._total = next(self._run)
-        except StopIteration as finished:
-            return finished.value
-        return None
-
     def finish(self, context: bpy.types.Context, actions) -> set[str]:
         obj = context.active_object
         if self._seg is not None:
@@ -146,66 +246,6 @@ class MOCAPSEG_OT_split_action(
         note = " (the source's name shortened to fit Blender's name limit)" if actions.shortened else ""
         self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'{note}")
         return {"FINISHED"}
-
-    def execute(self, context: bpy.types.Context) -> set[str]:
-        """All at once (scripts, the redo panel, background Blender), with progress in the window manager."""
-        wm = context.window_manager
-        try:
-            self.start(context)
-            wm.progress_begin(0, self._total)
-            try:
-                actions = None
-                while actions is None:
-                    actions = self.step(0.1)
-                    wm.progress_update(self._done)
-            finally:
-                wm.progress_end()
-        except ActionError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        return self.finish(context, actions)
-
-    def invoke(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
-        """From the panel: primitives made a few at a time, progress in the status bar, Esc cancels."""
-        if context.window is None:
-            return self.execute(context)
-        try:
-            self.start(context)
-        except ActionError as exc:
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        wm = context.window_manager
-        wm.progress_begin(0, self._total)
-        self._timer = wm.event_timer_add(0.001, window=context.window)
-        wm.modal_handler_add(self)
-        return {"RUNNING_MODAL"}
-
-    def modal(self, context: bpy.types.Context, event: bpy.types.Event) -> set[str]:
-        if event.type in {"ESC", "RIGHTMOUSE"}:
-            self._run.close()  # removes what this split made; an earlier split stays as it was
-            self.end(context)
-            self.report({"WARNING"}, "Split cancelled: nothing was made")
-            return {"CANCELLED"}
-        if event.type != "TIMER":
-            return {"RUNNING_MODAL"}
-        try:
-            actions = self.step(0.05)
-        except ActionError as exc:
-            self.end(context)
-            self.report({"ERROR"}, str(exc))
-            return {"CANCELLED"}
-        context.window_manager.progress_update(self._done)
-        context.workspace.status_text_set(f"Splitting: {self._done} of {self._total} primitives (Esc to cancel)")
-        if actions is None:
-            return {"RUNNING_MODAL"}
-        self.end(context)
-        return self.finish(context, actions)
-
-    def end(self, context: bpy.types.Context) -> None:
-        wm = context.window_manager
-        wm.event_timer_remove(self._timer)
-        wm.progress_end()
-        context.workspace.status_text_set(None)
 
 
 class MOCAPSEG_OT_clear_markers(bpy.types.Operator):

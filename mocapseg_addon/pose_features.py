@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Generator
 from dataclasses import dataclass
+from typing import TypeVar
 
 import bpy
 import numpy as np
@@ -17,6 +19,7 @@ ROTATION_PATHS = {
     "QUATERNION": ("rotation_quaternion", 4),
     "AXIS_ANGLE": ("rotation_axis_angle", 4),
 }
+T = TypeVar("T")
 _BONE_PATH = re.compile(r'^pose\.bones\["((?:[^"\\]|\\.)*)"\]\.(\w+)$')
 
 
@@ -108,6 +111,27 @@ def read(
     animated and is skipped, and a missing channel holds the bone's current
     value.  Raises :class:`ActionError` with a message for the user.
     """
+    return drain(read_steps(obj, bones=bones, representation=representation,
+                            include_root_location=include_root_location))  # fmt: skip
+
+
+def drain(steps: Generator[tuple[int, int], None, T]) -> T:
+    """Run a generator of steps to its end and return its value."""
+    while True:
+        try:
+            next(steps)
+        except StopIteration as finished:
+            return finished.value
+
+
+def read_steps(
+    obj: bpy.types.Object,
+    *,
+    bones: str = "ALL",
+    representation: str = "quaternion",
+    include_root_location: bool = False,
+) -> Generator[tuple[int, int], None, Take]:
+    """:func:`read` one bone per step: yields ``(bones read, bones to read)``, returns the :class:`Take`."""
     if obj is None or obj.type != "ARMATURE":
         raise ActionError(
             "select an armature: the active object is " + ("nothing" if obj is None else f"a {obj.type.lower()}")
@@ -132,7 +156,8 @@ def read(
     first, last = rotation_range([fc for *_, channels in used for fc in channels.values()], action.name)
     frames = np.arange(first, last + 1)
     columns, names = [], []
-    for pb, mode, path, count, channels in used:
+    for done, (pb, mode, path, count, channels) in enumerate(used):
+        yield done, len(used)
         values = _columns(channels, frames, getattr(pb, path), count)
         if not np.all(np.isfinite(values)):
             raise ActionError(f"bone '{pb.name}' has NaN or infinite keys in '{action.name}'")

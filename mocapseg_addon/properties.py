@@ -35,10 +35,6 @@ def _enum(name: str, **extra):
     return bpy.props.EnumProperty(items=items, **_common(name), **extra)
 
 
-def _method_changed(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    """A new method starts from its own merge angle (HCC: the paper's 90, HCC+: 45)."""
-    group.merge_angle = core_settings.DEFAULT_MERGE_ANGLE[group.method]
-
 
 def _float(name: str, **extra):
     d = core_settings.describe(name)
@@ -50,10 +46,15 @@ def _int(name: str):
     return bpy.props.IntProperty(min=int(d["low"]), max=int(d["high"]), **_common(name))
 
 
-class DetectionProperties:
-    """What decides where the cuts fall, but the granularity (mixed into the settings group and the operators)."""
+class MethodProperties:
+    """The operators' method; the panel declares its own (:class:`MocapsegSettings`), which sets the granularity."""
 
     method: _enum("method")
+
+
+class DetectionProperties:
+    """What decides where the cuts fall, but the method and the granularity (settings group and operators)."""
+
     cutoff_hz: _float("cutoff_hz")
     filter_order: _int("filter_order")
     variance: _float("variance")
@@ -114,9 +115,13 @@ READ_NAMES = live.READ_NAMES
 
 
 class MocapsegSettings(DetectionProperties, OutputProperties, bpy.types.PropertyGroup):
-    """The panel's settings, saved with the scene; moving the granularity re-cuts the last detection."""
+    """The panel's settings, saved with the scene; moving the granularity re-cuts the last detection.
 
-    method: _enum("method", update=_method_changed)
+    The update callbacks live in :mod:`.live`, imported when this module loads:
+    Blender 4.2 crashes on exit when a callback is defined here (or imported lazily).
+    """
+
+    method: _enum("method", update=live.method_changed)
     merge_angle: _float("merge_angle", update=live.regranulate)
     min_length: _float("min_length", update=live.regranulate)
 

@@ -107,8 +107,10 @@ def steps(
     made.shortened = shortened
     done = False
     try:
-        for fc in action_io.all_fcurves(template):
+        template_curves = action_io.all_fcurves(template)
+        for fc in template_curves:
             fc.keyframe_points.clear()
+        fresh = action_io.fresh_key(template_curves[0]) if template_curves else None
         for i, (name, (a, b)) in enumerate(zip(primitive_names, pieces)):
             action = template.copy()
             action.name = name
@@ -117,7 +119,7 @@ def steps(
             shift = 1 - a if start_at_one else 0
             for fc, k, v in zip(action_io.all_fcurves(action), keys, values):
                 if len(k):
-                    action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]))
+                    action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]), fresh)
             made.append(action)
             yield len(made), len(pieces)
         for track in old_tracks:

@@ -381,8 +381,8 @@ def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_
     features, first = reference_features(ext, obj)
     reads = []
     pose_features = ext.mocapseg_addon.pose_features
-    read = pose_features.read
-    monkeypatch.setattr(pose_features, "read", lambda *a, **k: reads.append(1) or read(*a, **k))
+    read = pose_features.read_steps
+    monkeypatch.setattr(pose_features, "read_steps", lambda *a, **k: reads.append(1) or read(*a, **k))
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     assert len(reads) == 1
     for merge_angle, min_length in ((60.0, 0.0), (120.0, 0.0), (60.0, 0.3)):
@@ -556,7 +556,25 @@ def test_a_cancelled_split_leaves_nothing_half_made_and_the_earlier_split_as_it_
     assert all(np.array_equal(before[k], after[k]) for k in before)
 
 
+def test_detect_in_steps_reports_each_bone_and_a_cancel_changes_nothing(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    api = ext.mocapseg_addon.api
+    fresh.timeline_markers.new("my cue", frame=5)
+    bpy.ops.mocapseg.detect_boundaries()
+    before = markers(fresh)
+    record = fresh.get(api.MARKER_RECORD)
+    steps = list(api.segment_steps(obj, method="hcc"))
+    bones = len({fc.data_path for fc in fcurves(obj) if "rotation" in fc.data_path})
+    assert steps == [(i, bones + 1) for i in range(bones + 1)]  # one step per bone read, one to segment
+    run = api.segment_steps(obj, method="hcc")
+    [next(run) for _ in range(3)]
+    run.close()  # what Esc does in the panel
+    assert markers(fresh) == before and fresh.get(api.MARKER_RECORD) == record
+
+
 def test_the_panel_button_path_runs_without_a_window_too(fresh) -> None:
     import_bvh("13_32.bvh")
-    assert bpy.ops.mocapseg.split_action("INVOKE_DEFAULT") == {"FINISHED"}  # headless: no modal, all at once
+    assert bpy.ops.mocapseg.detect_boundaries("INVOKE_DEFAULT") == {"FINISHED"}  # headless: no modal, at once
+    assert len(fresh.timeline_markers) > 1
+    assert bpy.ops.mocapseg.split_action("INVOKE_DEFAULT") == {"FINISHED"}
     assert len([a for a in bpy.data.actions if a.get("mocapseg_source")]) > 1

@@ -1,7 +1,7 @@
 """The granularity slider: the last detection of each armature, re-cut at once when the panel's
 *Granularity* or *Minimum Length* moves, without reading the action or clustering again.
 
-HCC's levels hold every granularity (``core.hcc.levels``), so a new merge
+HCC's and HCC+'s levels hold every granularity (``core.hcc.levels``), so a new merge
 angle or minimum length is ``Segmentation.at``: a comparison and a pass over
 the boundaries.  A cached detection is used only while everything else it
 was made from is unchanged (action, bones, features, filter, fps); otherwise

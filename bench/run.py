@@ -162,6 +162,7 @@ ABLATION = {
     "rests only (no dips)": ({"dip": 2.0}, 45.0),
     "dips only (no rests)": ({"rest": 0.0}, 45.0),
     "rests cut once, never at both ends": ({"hold": 1e9}, 45.0),
+    "rests beside small movements not measured apart": ({"small": 0.0}, 45.0),
     "no hierarchy (every dip kept)": ({}, 0.0),
     "HCC+ at the paper's 90 degrees": ({}, 90.0),
     "HCC+ (45 degrees)": ({}, 45.0),

@@ -5,10 +5,14 @@
 The constants (``core.hccplus``: REST, HOLD_S, DIP, GAP_S, and the default
 merge angle) are chosen on two things at once: the real labels
 (bench/labels.py, rotation-like features) and the synthetic tuning seeds
-(bench/synthetic.py, ``TUNE_SEEDS``, never scored).  Of the grid points whose
-worst F1 over the synthetic regimes is at least ``FLOOR``, the one with the
-best pooled F1 on the labelled recordings wins (all at 1/6 s): labels alone
-would trade any regime away for a few labelled cuts.
+(bench/synthetic.py, ``TUNE_SEEDS``, never scored).  Of the grid points that score at
+least ``FLOOR`` in every synthetic regime, the one with the best pooled F1 on
+the labelled recordings wins (all at 1/6 s): labels alone would trade any
+regime away for a few labelled cuts.  When no point qualifies, the one that
+falls short by least.  The script also runs the stricter rule, every regime
+at least every other method of bench/run.py as well (each with the parameter
+it gets there), to show what that would cost on the labels; the shipped
+constants follow the first rule.
 
 Nested cross-validation: for each recording in turn, the grid point best on
 the other eight (with the tuning seeds) is scored on the one left out; the
@@ -22,6 +26,7 @@ import itertools
 
 import labels
 import numpy as np
+import run
 import synthetic
 
 from mocapseg import core
@@ -49,32 +54,34 @@ def cut(Z: np.ndarray, fps: float, point: dict[str, float]) -> np.ndarray:
     return np.flatnonzero(hccplus.levels(Z, fps, **constants) > threshold(point["merge_angle"]))
 
 
-def synthetic_worst(takes, point) -> float:
-    """The lowest mean F1 over the regimes."""
+def to_beat(takes, others: bool) -> dict[str, float]:
+    """Per regime: ``FLOOR``, or with ``others`` the best other method's mean F1 if that is higher."""
+    chosen = run.tune(takes)
+    best = dict.fromkeys((r.name for r in synthetic.REGIMES), FLOOR)
+    for name in run.METHODS if others else ():
+        if name != "hcc+":
+            for regime, matches in run.scores(name, chosen[name], takes).items():
+                best[regime] = max(best[regime], float(np.mean([m.f1 for m, _ in matches])))
+    return best
+
+
+def shortfall(takes, point, targets: dict[str, float]) -> tuple[float, float]:
+    """How far the point's mean F1 falls below the target in its worst regime (<= 0: none), and that F1."""
     per: dict[str, list[float]] = {}
-    for take, Z in takes:
+    for Z, take in takes:
         found = cut(Z, take.fps, point)
-        match = evaluate.match(found, take.truth, evaluate.frames_tolerance(take.fps))
-        per.setdefault(take.regime, []).append(match.f1)
-    return min(np.mean(v) for v in per.values())
+        per.setdefault(take.regime, []).append(evaluate.match(found, take.truth, run.tolerance(take)).f1)
+    gaps = {r: targets[r] - np.mean(v) for r, v in per.items()}
+    return max(gaps.values()), min(np.mean(v) for v in per.values())
 
 
-def main() -> None:
-    recordings = labels.load()
-    label_Z = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
-    takes = []
-    for regime in synthetic.REGIMES:
-        for seed in synthetic.TUNE_SEEDS:
-            take = synthetic.generate(regime, seed)
-            takes.append((take, core.segment(take.features, take.fps).trajectory))
-    grid = points()
-    worst = np.array([synthetic_worst(takes, p) for p in grid])
-    cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
+def nested(recordings, cuts, short, worst, grid) -> int:
+    """Print the nested cross-validation under one rule; return the grid point best on all recordings."""
     tolerance = labels.TOLERANCES[0]
 
     def objective(g: int, train: list[int]) -> float:
         f1 = labels.pooled([cuts[g][j] for j in train], [recordings[j] for j in train], tolerance)[2]
-        return f1 if worst[g] >= FLOOR else worst[g] - 1.0
+        return f1 if short[g] <= 0 else -1.0 - short[g]
 
     held, chosen = [], []
     everyone = list(range(len(recordings)))
@@ -84,13 +91,29 @@ def main() -> None:
         held.append(cuts[best][i])
         chosen.append(best)
     p, r, f, rate = labels.pooled(held, recordings, tolerance)
-    print(f"nested leave-one-recording-out, rotation-like, 1/6 s: precision {p:.3f} recall {r:.3f} F1 {f:.3f} "
+    print(f"  nested leave-one-recording-out, rotation-like, 1/6 s: precision {p:.3f} recall {r:.3f} F1 {f:.3f} "
           f"({rate:.2f} boundaries/s)")  # fmt: skip
     for g in sorted(set(chosen)):
-        print(f"  chosen in {chosen.count(g)} folds: {grid[g]} (worst synthetic regime {worst[g]:.3f})")
+        print(f"    chosen in {chosen.count(g)} folds: {grid[g]} (worst synthetic regime {worst[g]:.3f}, "
+              f"{-short[g]:+.3f} over the target in its tightest regime)")  # fmt: skip
     best = max(range(len(grid)), key=lambda g: objective(g, everyone))
     f_all = labels.pooled(cuts[best], recordings, tolerance)[2]
-    print(f"on all nine: {grid[best]}: labels F1 {f_all:.3f}, worst synthetic regime {worst[best]:.3f}")
+    print(f"  on all nine: {grid[best]}: labels F1 {f_all:.3f}, worst synthetic regime {worst[best]:.3f}")
+    return best
+
+
+def main() -> None:
+    recordings = labels.load()
+    label_Z = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
+    takes = run.synthetic_takes(synthetic.TUNE_SEEDS)
+    grid = points()
+    cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
+    for others, rule in ((False, f"every regime at least {FLOOR} (the shipped rule)"),
+                         (True, "every regime also at least every other method")):  # fmt: skip
+        targets = to_beat(takes, others)
+        short, worst = np.array([shortfall(takes, p, targets) for p in grid]).T
+        print(rule)
+        nested(recordings, cuts, short, worst, grid)
 
 
 if __name__ == "__main__":

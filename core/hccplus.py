@@ -16,6 +16,9 @@ does):
   of its own, cut where the body stops and where it starts again, never
   inside; a shorter one is cut once, in its middle.  A take's own resting
   start or end is cut where the motion starts or ends, when it is that long.
+  Beside a small movement (peaking below ``small`` of the typical speed),
+  whose slow start and end fall under the take's threshold, a rest is
+  measured against that movement's own peak instead.
 - **dips**: local minima of the speed outside rests that fall at least
   ``dip`` of the way from the lower neighbouring peak to zero: one movement
   handing over to the next without stopping.
@@ -41,15 +44,18 @@ from . import hcc
 from .baselines import runs, speed
 
 #: a row rests below this share of the take's typical moving speed (its 90th percentile)
-REST = 0.145
+REST = 0.13
 #: a rest this long (seconds) or longer is a primitive of its own: cut at both ends
-HOLD_S = 0.65
+HOLD_S = 0.6
 #: pauses in a rest shorter than this (seconds) are closed
 GAP_S = 0.1
 #: a dip counts when the speed falls this share of the way from the lower neighbouring peak to zero
 DIP = 0.3
 #: the percentile of the speed taken as the take's typical moving speed
 MOVING_PERCENTILE = 90.0
+#: a movement peaking below this share of the typical moving speed is small: the rests beside it are
+#: measured against its own peak
+SMALL = 0.5
 
 
 def _close(mask: np.ndarray, gap: int) -> np.ndarray:
@@ -61,8 +67,34 @@ def _close(mask: np.ndarray, gap: int) -> np.ndarray:
     return mask
 
 
+
+
+def _local(s: np.ndarray, spans: list[tuple[int, int]], i: int, rest: float, gap: int,
+           small: float) -> tuple[int, int]:  # fmt: skip
+    """Rest ``i`` of ``spans`` measured against the movements on either side of it when one is small.
+
+    A movement peaking below ``small`` (``SMALL`` x the typical speed) spends its slow start
+    and end under the take's rest threshold, which would stretch the rests
+    beside it: such a rest is the run around its slowest row slower than
+    ``rest`` x the slower neighbouring movement's peak (pauses under ``gap``
+    rows closed).
+    """
+    a, b = spans[i]
+    peaks = []
+    if a > 0:
+        peaks.append(s[(spans[i - 1][1] + 1 if i else 0) : a].max())
+    if b < len(s) - 1:
+        peaks.append(s[b + 1 : (spans[i + 1][0] if i + 1 < len(spans) else len(s))].max())
+    if not peaks or min(peaks) >= small:
+        return a, b
+    still = _close(s[a : b + 1] < rest * min(peaks), gap)
+    low = int(np.argmin(s[a : b + 1]))
+    return next(((a + p, a + q) for p, q in runs(still) if p <= low <= q), (a + low, a + low))
+
+
 def cues(
-    Z: np.ndarray, fps: float, *, rest: float = REST, hold: float = HOLD_S, gap: float = GAP_S, dip: float = DIP
+    Z: np.ndarray, fps: float, *, rest: float = REST, hold: float = HOLD_S, gap: float = GAP_S, dip: float = DIP,
+    small: float = SMALL,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Rows cut at rests (never merged) and at dips (left to the hierarchy), each sorted."""
     s = speed(Z)
@@ -70,10 +102,15 @@ def cues(
     moving = float(np.percentile(s, MOVING_PERCENTILE))
     if moving <= 0:
         return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
-    resting = _close(s < rest * moving, max(1, round(gap * fps)))
     long_rest, short = hold * fps, max(1, round(gap * fps))
+    resting = _close(s < rest * moving, short)
     at_rest, brief = [], []
-    for a, b in runs(resting):
+    spans = runs(resting)
+    for i, (a, b) in enumerate(spans):
+        if b - a + 1 >= long_rest and 0 < a and b < n - 1:  # long, unless over a small movement's slow ends
+            p, q = _local(s, spans, i, rest, short, small * moving)
+            if q - p + 1 >= short:
+                a, b = p, q
         length = b - a + 1
         if a == 0 or b == n - 1:  # the take's own resting start or end
             if length >= long_rest and length < n:

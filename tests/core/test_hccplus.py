@@ -18,10 +18,10 @@ from testdata import DATA
 FPS = 60.0
 
 
-def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=30) -> tuple[np.ndarray, list[int]]:
+def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=24) -> tuple[np.ndarray, list[int]]:
     """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between two strokes.
 
-    ``lead`` frames of rest at both ends (half a second by default, too short
+    ``lead`` frames of rest at both ends (0.4 s by default, too short
     to be cut) keep the filter's edge ringing out of the strokes.  The truth:
     the middle of each hold, or where two strokes touch.
     """
@@ -49,8 +49,8 @@ def overlapping(turn_degrees: float, overlap: float = 0.3, frames: int = 60) -> 
     ``turn_degrees``: the body slows between them but never stops.  Returns the path and the overlap's middle."""
     a = np.radians(turn_degrees)
     steps = np.array([[1.0, 0.0], [np.cos(a), np.sin(a)]])
-    starts = [30, 30 + round(frames * (1 - overlap))]
-    n = starts[1] + frames + 30
+    starts = [24, 24 + round(frames * (1 - overlap))]
+    n = starts[1] + frames + 24
     t = np.arange(n)[:, None]
     Z = sum(d * np.clip((tau := np.clip((t - s0) / frames, 0, 1)) ** 3 * (10 - 15 * tau + 6 * tau**2), 0, 1)
             for d, s0 in zip(steps, starts))  # fmt: skip
@@ -137,3 +137,10 @@ def test_its_levels_equal_the_literal_hcc_on_random_walks(seed: int, n: int, k: 
     walk = np.cumsum(np.random.default_rng(seed).normal(size=(n, k)), axis=0)
     Z = lowpass.lowpass(walk, FPS, 3.0, 5)
     np.testing.assert_array_equal(hccplus.boundaries(Z, FPS, threshold=t), oracle.hccplus_boundaries(Z, FPS, t))
+
+
+def test_a_small_movement_between_two_stops_does_not_stretch_the_rests_beside_it() -> None:
+    # a quarter-size stroke between two full ones: its slow start and end lie below the take's rest threshold
+    Z, truth = min_jerk_path([(0, 0), (1, 0), (1, 0.25), (0, 0.25)], hold=18, noise=1e-4)
+    np.testing.assert_allclose(hccplus.boundaries(Z, FPS), truth, atol=3)  # one cut per stop
+    assert len(hccplus.boundaries(Z, FPS, small=0.0)) > len(truth)  # every rest measured against the take

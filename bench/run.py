@@ -26,6 +26,7 @@ import numpy as np
 import ruptures
 import speed
 import synthetic
+import tune_hccplus
 from scipy import signal
 
 from mocapseg import core
@@ -305,6 +306,7 @@ def main() -> None:
     quality, f1 = quality_table(chosen, evaluation)
     regimes = regime_table(evaluation)
     ablation = ablation_table(evaluation)
+    tuning_text = tune_hccplus.report()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -358,6 +360,13 @@ for the full method) and on the synthetic evaluation seeds.
 
 {ablation}
 
+## How HCC+'s constants were chosen
+
+`bench/tune_hccplus.py`: a grid over `rest`, `hold`, `dip`, `gap` and the merge angle; of the points
+that meet the rule on the synthetic tuning seeds, the one best on the labels wins, chosen inside each
+fold of a leave-one-recording-out cross-validation:
+
+{tuning_text}
 ## Real takes without labels
 
 Every file in `tests/data/` (120 fps). Stability: F1 between the boundaries (in seconds, tolerance

@@ -1,6 +1,6 @@
 """How HCC+'s constants were chosen, and what that choice scores on data it did not see.
 
-    .venvs/dev/bin/python bench/tune_hccplus.py
+    .venvs/dev/bin/python bench/tune_hccplus.py     # also part of make bench (bench/results.md)
 
 The constants (``core.hccplus``: REST, HOLD_S, DIP, GAP_S, and the default
 merge angle) are chosen on two things at once: the real labels
@@ -75,8 +75,8 @@ def shortfall(takes, point, targets: dict[str, float]) -> tuple[float, float]:
     return max(gaps.values()), min(np.mean(v) for v in per.values())
 
 
-def nested(recordings, cuts, short, worst, grid) -> int:
-    """Print the nested cross-validation under one rule; return the grid point best on all recordings."""
+def nested(recordings, cuts, short, worst, grid) -> list[str]:
+    """The nested cross-validation under one rule, and the grid point best on all recordings, as lines."""
     tolerance = labels.TOLERANCES[0]
 
     def objective(g: int, train: list[int]) -> float:
@@ -91,29 +91,35 @@ def nested(recordings, cuts, short, worst, grid) -> int:
         held.append(cuts[best][i])
         chosen.append(best)
     p, r, f, rate = labels.pooled(held, recordings, tolerance)
-    print(f"  nested leave-one-recording-out, rotation-like, 1/6 s: precision {p:.3f} recall {r:.3f} F1 {f:.3f} "
-          f"({rate:.2f} boundaries/s)")  # fmt: skip
+    lines = [f"- nested leave-one-recording-out, rotation-like, 1/6 s: precision {p:.3f} recall {r:.3f} "
+             f"**F1 {f:.3f}** ({rate:.2f} boundaries/s)"]  # fmt: skip
     for g in sorted(set(chosen)):
-        print(f"    chosen in {chosen.count(g)} folds: {grid[g]} (worst synthetic regime {worst[g]:.3f}, "
-              f"{-short[g]:+.3f} over the target in its tightest regime)")  # fmt: skip
+        lines.append(f"  - chosen in {chosen.count(g)} folds: {grid[g]} (worst synthetic regime {worst[g]:.3f}, "
+                     f"{-short[g]:+.3f} over the target in its tightest regime)")  # fmt: skip
     best = max(range(len(grid)), key=lambda g: objective(g, everyone))
     f_all = labels.pooled(cuts[best], recordings, tolerance)[2]
-    print(f"  on all nine: {grid[best]}: labels F1 {f_all:.3f}, worst synthetic regime {worst[best]:.3f}")
-    return best
+    lines.append(f"- on all nine: {grid[best]}: labels F1 {f_all:.3f}, worst synthetic regime {worst[best]:.3f}")
+    return lines
 
 
-def main() -> None:
+def report() -> str:
+    """Both rules' nested cross-validation, as Markdown."""
     recordings = labels.load()
     label_Z = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
     takes = run.synthetic_takes(synthetic.TUNE_SEEDS)
     grid = points()
     cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
+    out = []
     for others, rule in ((False, f"every regime at least {FLOOR} (the shipped rule)"),
                          (True, "every regime also at least every other method")):  # fmt: skip
         targets = to_beat(takes, others)
         short, worst = np.array([shortfall(takes, p, targets) for p in grid]).T
-        print(rule)
-        nested(recordings, cuts, short, worst, grid)
+        out += [f"**{rule}**", "", *nested(recordings, cuts, short, worst, grid), ""]
+    return "\n".join(out)
+
+
+def main() -> None:
+    print(report())
 
 
 if __name__ == "__main__":

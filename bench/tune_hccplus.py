@@ -54,11 +54,11 @@ def cut(Z: np.ndarray, fps: float, point: dict[str, float]) -> np.ndarray:
     return np.flatnonzero(hccplus.levels(Z, fps, **constants) > threshold(point["merge_angle"]))
 
 
-def to_beat(takes, others: bool) -> dict[str, float]:
-    """Per regime: ``FLOOR``, or with ``others`` the best other method's mean F1 if that is higher."""
+def best_others(takes) -> dict[str, float]:
+    """Per regime: the best mean F1 of every other method of bench/run.py, each with its tuned parameter."""
     chosen = run.tune(takes)
-    best = dict.fromkeys((r.name for r in synthetic.REGIMES), FLOOR)
-    for name in run.METHODS if others else ():
+    best = dict.fromkeys((r.name for r in synthetic.REGIMES), 0.0)
+    for name in run.METHODS:
         if name != "hcc+":
             for regime, matches in run.scores(name, chosen[name], takes).items():
                 best[regime] = max(best[regime], float(np.mean([m.f1 for m, _ in matches])))
@@ -110,9 +110,10 @@ def report() -> str:
     grid = points()
     cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
     out = []
-    for others, rule in ((False, f"every regime at least {FLOOR} (the shipped rule)"),
-                         (True, "every regime also at least every other method")):  # fmt: skip
-        targets = to_beat(takes, others)
+    others = best_others(takes)
+    for beat, rule in ((False, f"every regime at least {FLOOR} (the shipped rule)"),
+                       (True, "every regime also at least every other method")):  # fmt: skip
+        targets = {r: max(FLOOR, others[r]) if beat else FLOOR for r in others}
         short, worst = np.array([shortfall(takes, p, targets) for p in grid]).T
         out += [f"**{rule}**", "", *nested(recordings, cuts, short, worst, grid), ""]
     return "\n".join(out)

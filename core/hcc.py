@@ -177,8 +177,8 @@ def levels(Z: np.ndarray, start: np.ndarray | None = None, walls: np.ndarray | N
 
     Rows 0 and ``len(Z) - 1`` are never boundaries (level 0).  ``start`` (first
     rows of clusters, from 0) begins from coarser clusters than single
-    velocities, and rows in ``walls`` are never merged (level ``inf``): both
-    for HCC+, the paper's HCC uses neither.
+    velocities, and rows of ``start`` also in ``walls`` are never merged
+    (level ``inf``): both for HCC+, the paper's HCC uses neither.
     """
     Z = as_trajectory(Z, name="Z")
     limit = [math.inf] * len(Z)

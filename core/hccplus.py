@@ -67,8 +67,6 @@ def _close(mask: np.ndarray, gap: int) -> np.ndarray:
     return mask
 
 
-
-
 def _local(s: np.ndarray, spans: list[tuple[int, int]], i: int, rest: float, gap: int,
            small: float) -> tuple[int, int]:  # fmt: skip
     """Rest ``i`` of ``spans`` measured against the movements on either side of it when one is small.

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import bpy
 import numpy as np
@@ -108,7 +108,6 @@ class Keys:
     """Every attribute of every key of one F-curve, as arrays (floats as Blender stores them, float32)."""
 
     values: dict[str, np.ndarray]
-    _as_added: frozenset[str] | None = field(default=None, repr=False)
 
     @classmethod
     def read(cls, fcurve: bpy.types.FCurve) -> Keys:
@@ -124,13 +123,9 @@ class Keys:
     def __len__(self) -> int:
         return len(self.values["co"])
 
-    def as_added(self, fresh: dict[str, np.ndarray] | None) -> frozenset[str]:
-        """The attributes every key holds at the value a freshly added key has (none without ``fresh``)."""
-        if fresh is None:
-            return frozenset()
-        if self._as_added is None:
-            self._as_added = frozenset(a for a, v in self.values.items() if a != "co" and np.all(v == fresh[a][0]))
-        return self._as_added
+    def as_added(self, fresh: dict[str, np.ndarray]) -> frozenset[str]:
+        """The attributes (but ``co``) every key holds at ``fresh``'s value, what a freshly added key has."""
+        return frozenset(a for a, v in self.values.items() if a != "co" and np.all(v == fresh[a][0]))
 
     @functools.cached_property
     def times(self) -> np.ndarray:
@@ -226,15 +221,15 @@ def fresh_key(fcurve: bpy.types.FCurve) -> dict[str, np.ndarray]:
 
 
 def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shift: float,
-                ends: tuple[float, float], fresh: dict[str, np.ndarray] | None = None) -> None:  # fmt: skip
+                ends: tuple[float, float], as_added: frozenset[str] = frozenset()) -> None:  # fmt: skip
     """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]``, moved by ``shift`` frames.
 
     Every attribute of the kept keys is written as it was, and no handle is
     recalculated, so the piece plays exactly as the source over its frames.
     Where no key sits on ``first`` or ``last`` one is added there
     (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
-    An attribute every key of the curve has at ``fresh``'s value (what
-    ``keyframe_points.add`` makes, :func:`fresh_key`) is left as added: on
+    The attributes in ``as_added``, which every key of the curve holds at the
+    value ``keyframe_points.add`` gives (:meth:`Keys.as_added`), are left as added: on
     long takes the writes, not the keys, are what a split costs.
     """
     whole = keys.values
@@ -243,8 +238,8 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
     # searched as float32, the keys' own type: a Python number would convert every key time, every call
     lo, hi = int(times.searchsorted(np.float32(first), "left")), int(times.searchsorted(np.float32(last), "right"))
     if lo < hi and times[lo] == first and times[hi - 1] == last:  # keys on both cuts: the keys as they are
-        as_added = keys.as_added(fresh) - ({"handle_left", "handle_right"} if shift else set())  # moved: written
-        part = {attr: v[lo:hi] for attr, v in whole.items() if attr not in as_added}
+        unwritten = as_added - ({"handle_left", "handle_right"} if shift else set())  # moved handles are written
+        part = {attr: v[lo:hi] for attr, v in whole.items() if attr not in unwritten}
     else:
         around = slice(max(lo - 1, 0), min(hi + 1, n))  # the keys inside and one beyond each end
         part = {attr: v[around].copy() for attr, v in whole.items()}

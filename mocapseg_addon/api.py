@@ -22,6 +22,7 @@ from .. import core
 from . import markers, pose_features
 from . import split as split_module
 from .action_io import ActionError
+from .steps import drain
 
 __all__ = [
     "ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "segment_steps", "split",
@@ -53,8 +54,8 @@ def segment(
     keyword of the same name.  ``bones`` is ``"ALL"`` or ``"SELECTED"``;
     ``fps`` of 0 takes the scene's frame rate, and a negative or NaN one is an error.
     """
-    return pose_features.drain(segment_steps(obj, settings, bones=bones, include_root_location=include_root_location,
-                                             fps=fps, scene=scene, **overrides))  # fmt: skip
+    return drain(segment_steps(obj, settings, bones=bones, include_root_location=include_root_location, fps=fps,
+                               scene=scene, **overrides))  # fmt: skip
 
 
 def segment_steps(
@@ -153,14 +154,8 @@ def split(
     shortened for the names to fit.  ``progress(done, total)`` follows each
     primitive.
     """
-    run = split_steps(obj, boundaries, name_template=name_template, start_at_one=start_at_one, nla=nla)
-    while True:
-        try:
-            done, total = next(run)
-        except StopIteration as finished:
-            return finished.value
-        if progress:
-            progress(done, total)
+    return drain(split_steps(obj, boundaries, name_template=name_template, start_at_one=start_at_one, nla=nla),
+                 progress)
 
 
 def split_steps(

@@ -5,13 +5,13 @@ from __future__ import annotations
 import re
 from collections.abc import Generator
 from dataclasses import dataclass
-from typing import TypeVar
 
 import bpy
 import numpy as np
 
 from ..core import features as core_features
 from .action_io import ActionError, assigned_fcurves, sample
+from .steps import drain
 
 #: the property each rotation mode keys, and how many channels it has
 ROTATION_PATHS = {
@@ -19,7 +19,6 @@ ROTATION_PATHS = {
     "QUATERNION": ("rotation_quaternion", 4),
     "AXIS_ANGLE": ("rotation_axis_angle", 4),
 }
-T = TypeVar("T")
 _BONE_PATH = re.compile(r'^pose\.bones\["((?:[^"\\]|\\.)*)"\]\.(\w+)$')
 
 
@@ -113,15 +112,6 @@ def read(
     """
     return drain(read_steps(obj, bones=bones, representation=representation,
                             include_root_location=include_root_location))  # fmt: skip
-
-
-def drain(steps: Generator[tuple[int, int], None, T]) -> T:
-    """Run a generator of steps to its end and return its value."""
-    while True:
-        try:
-            next(steps)
-        except StopIteration as finished:
-            return finished.value
 
 
 def read_steps(

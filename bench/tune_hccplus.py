@@ -2,17 +2,17 @@
 
     .venvs/dev/bin/python bench/tune_hccplus.py     # also part of make bench (bench/results.md)
 
-The constants (``core.hccplus``: REST, HOLD_S, DIP, GAP_S, and the default
-merge angle) are chosen on two things at once: the real labels
+The constants (``core.hccplus``: REST, HOLD_S, STILL_S, DIP, GAP_S, and the
+default merge angle) are chosen on two things at once: the real labels
 (bench/labels.py, rotation-like features) and the synthetic tuning seeds
-(bench/synthetic.py, ``TUNE_SEEDS``, never scored).  Of the grid points that score at
-least ``FLOOR`` in every synthetic regime, the one with the best pooled F1 on
-the labelled recordings wins (all at 1/6 s): labels alone would trade any
-regime away for a few labelled cuts.  When no point qualifies, the one that
-falls short by least.  The script also runs the stricter rule, every regime
-at least every other method of bench/run.py as well (each with the parameter
-it gets there), to show what that would cost on the labels; the shipped
-constants follow the first rule.
+(bench/synthetic.py, ``TUNE_SEEDS``, never scored).  Of the grid points that
+score at least ``FLOOR`` and at least every other method of bench/run.py (each
+with the parameter it gets there) in every synthetic regime, the one with the
+best pooled F1 on the labelled recordings wins (all at 1/6 s): labels alone
+would trade any regime away for a few labelled cuts.  When no point
+qualifies, the one that falls short by least.  The script also runs the looser
+rule, every regime at least ``FLOOR`` only, to show what the labels alone
+would choose; the shipped constants follow the first rule.
 
 Nested cross-validation: for each recording in turn, the grid point best on
 the other eight (with the tuning seeds) is scored on the one left out; the
@@ -35,11 +35,12 @@ from mocapseg.core.settings import threshold
 from mocapseg.dev import evaluate
 
 #: the lowest F1 a grid point may score in any synthetic regime
-FLOOR = 0.92
+FLOOR = 0.90
 GRID = {
-    "rest": (0.1, 0.115, 0.13, 0.145, 0.16),
+    "rest": (0.115, 0.13, 0.145),
     "hold": (0.55, 0.6, 0.65, 0.7),
-    "dip": (0.25, 0.3, 0.35, 0.4, 0.45),
+    "still": (0.4, 0.45, 0.5),
+    "dip": (0.25, 0.3, 0.35, 0.4),
     "gap": (0.05, 0.1),
     "merge_angle": (30.0, 45.0, 60.0, 90.0),
 }
@@ -49,9 +50,16 @@ def points() -> list[dict[str, float]]:
     return [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
 
 
+#: HCC+'s levels per (trajectory, constants): the grid points that differ only in merge angle share them
+_LEVELS: dict[tuple[int, tuple], np.ndarray] = {}
+
+
 def cut(Z: np.ndarray, fps: float, point: dict[str, float]) -> np.ndarray:
-    constants = {k: v for k, v in point.items() if k != "merge_angle"}
-    return np.flatnonzero(hccplus.levels(Z, fps, **constants) > threshold(point["merge_angle"]))
+    constants = tuple((k, v) for k, v in point.items() if k != "merge_angle")
+    key = (id(Z), constants)  # the trajectories live as long as the run
+    if key not in _LEVELS:
+        _LEVELS[key] = hccplus.levels(Z, fps, **dict(constants))
+    return np.flatnonzero(_LEVELS[key] > threshold(point["merge_angle"]))
 
 
 def best_others(takes) -> dict[str, float]:
@@ -111,8 +119,8 @@ def report() -> str:
     cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
     out = []
     others = best_others(takes)
-    for beat, rule in ((False, f"every regime at least {FLOOR} (the shipped rule)"),
-                       (True, "every regime also at least every other method")):  # fmt: skip
+    for beat, rule in ((True, f"every regime at least {FLOOR} and at least every other method (the shipped rule)"),
+                       (False, f"every regime at least {FLOOR} only")):  # fmt: skip
         targets = {r: max(FLOOR, others[r]) if beat else FLOOR for r in others}
         short, worst = np.array([shortfall(takes, p, targets) for p in grid]).T
         out += [f"**{rule}**", "", *nested(recordings, cuts, short, worst, grid), ""]

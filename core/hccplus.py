@@ -12,13 +12,18 @@ percentile, so a take that rests half the time is read like one that never
 does):
 
 - **rests**: runs slower than ``rest`` x that speed (pauses shorter than
-  ``gap`` seconds closed).  A rest of ``hold`` seconds or more is a primitive
-  of its own, cut where the body stops and where it starts again, never
-  inside; a shorter one is cut once, in its middle.  A take's own resting
-  start or end is cut where the motion starts or ends, when it is that long.
-  Beside a small movement (peaking below ``small`` of the typical speed),
-  whose slow start and end fall under the take's threshold, a rest is
-  measured against that movement's own peak instead.
+  ``gap`` seconds closed).  A long rest is a primitive of its own, cut where
+  the body stops and where it starts again, never inside; a shorter one is
+  cut once, in its middle.  A rest is long when it lasts ``hold`` seconds,
+  or when the body is still for ``still`` seconds of it: the run below the
+  threshold also holds the slow end and start of the movements beside it,
+  a share of each movement's length, which :func:`_borrowed` takes off (for a
+  bell-shaped, minimum-jerk speed profile, from the movement's width at half
+  its peak).  A take's own resting start or end is cut where the motion
+  starts or ends, when it is that long.  Beside a small movement (peaking
+  below ``small`` of the typical speed), whose slow start and end fall under
+  the take's threshold, a rest is measured against that movement's own
+  peak instead.
 - **dips**: local minima of the speed outside rests that fall at least
   ``dip`` of the way from the lower neighbouring peak to zero: one movement
   handing over to the next without stopping.
@@ -44,9 +49,12 @@ from . import hcc
 from .baselines import runs, speed
 
 #: a row rests below this share of the take's typical moving speed (its 90th percentile)
-REST = 0.13
+REST = 0.145
 #: a rest this long (seconds) or longer is a primitive of its own: cut at both ends
-HOLD_S = 0.6
+HOLD_S = 0.65
+#: ... and so is a rest whose body is still this long, the slow end and start of the movements beside it
+#: taken off: a hold between short movements borrows little of them
+STILL_S = 0.4
 #: pauses in a rest shorter than this (seconds) are closed
 GAP_S = 0.1
 #: a dip counts when the speed falls this share of the way from the lower neighbouring peak to zero
@@ -68,14 +76,14 @@ def _close(mask: np.ndarray, gap: int) -> np.ndarray:
 
 
 def _local(s: np.ndarray, spans: list[tuple[int, int]], i: int, rest: float, gap: int,
-           small: float) -> tuple[int, int]:  # fmt: skip
+           small: float) -> tuple[int, int, float] | None:  # fmt: skip
     """Rest ``i`` of ``spans`` measured against the movements on either side of it when one is small.
 
     A movement peaking below ``small`` (``SMALL`` x the typical speed) spends its slow start
     and end under the take's rest threshold, which would stretch the rests
     beside it: such a rest is the run around its slowest row slower than
     ``rest`` x the slower neighbouring movement's peak (pauses under ``gap``
-    rows closed).
+    rows closed).  Returns that run and its threshold, or None when neither movement is small.
     """
     a, b = spans[i]
     peaks = []
@@ -84,15 +92,35 @@ def _local(s: np.ndarray, spans: list[tuple[int, int]], i: int, rest: float, gap
     if b < len(s) - 1:
         peaks.append(s[b + 1 : (spans[i + 1][0] if i + 1 < len(spans) else len(s))].max())
     if not peaks or min(peaks) >= small:
-        return a, b
-    still = _close(s[a : b + 1] < rest * min(peaks), gap)
+        return None
+    threshold = rest * min(peaks)
+    still = _close(s[a : b + 1] < threshold, gap)
     low = int(np.argmin(s[a : b + 1]))
-    return next(((a + p, a + q) for p, q in runs(still) if p <= low <= q), (a + low, a + low))
+    p, q = next(((a + p, a + q) for p, q in runs(still) if p <= low <= q), (a + low, a + low))
+    return p, q, threshold
+
+
+def _slow_share(ratio: float) -> float:
+    """How much of a bell-shaped (minimum-jerk) movement is slower than ``ratio`` x its peak, at each end,
+    per its width at half the peak: what a rest measured by a threshold borrows from each movement beside it."""
+    if not 0 < ratio < 1:
+        return 0.0
+    start = (1 - np.sqrt(1 - np.sqrt(ratio))) / 2  # 30 t^2 (1 - t)^2 / 1.875 = ratio
+    return float(start / np.sqrt(1 - np.sqrt(0.5)))  # the half-peak width is sqrt(1 - sqrt(1/2)) of the movement
+
+
+def _borrowed(s: np.ndarray, a: int, b: int, threshold: float, peaks: np.ndarray,
+              widths: np.ndarray) -> tuple[float, float]:  # fmt: skip
+    """Rows of the rest ``a..b`` that are the slow end of the movement before and the slow start of the one after."""
+    before, after = np.searchsorted(peaks, a), np.searchsorted(peaks, b, "right")
+    left = _slow_share(threshold / s[peaks[before - 1]]) * widths[before - 1] if before > 0 and a > 0 else 0.0
+    right = _slow_share(threshold / s[peaks[after]]) * widths[after] if after < len(peaks) and b < len(s) - 1 else 0.0
+    return left, right
 
 
 def cues(
     Z: np.ndarray, fps: float, *, rest: float = REST, hold: float = HOLD_S, gap: float = GAP_S, dip: float = DIP,
-    small: float = SMALL,
+    small: float = SMALL, still: float = STILL_S,
 ) -> tuple[np.ndarray, np.ndarray]:
     """Rows cut at rests (never merged) and at dips (left to the hierarchy), each sorted."""
     s = speed(Z)
@@ -102,18 +130,22 @@ def cues(
         return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
     long_rest, short = hold * fps, max(1, round(gap * fps))
     resting = _close(s < rest * moving, short)
+    peaks, _ = signal.find_peaks(s, prominence=rest * moving)
+    widths = signal.peak_widths(s, peaks, rel_height=0.5)[0]
     at_rest, brief = [], []
     spans = runs(resting)
     for i, (a, b) in enumerate(spans):
-        if b - a + 1 >= long_rest and 0 < a and b < n - 1:  # long, unless over a small movement's slow ends
-            p, q = _local(s, spans, i, rest, short, small * moving)
-            if q - p + 1 >= short:
-                a, b = p, q
+        threshold = rest * moving
+        if 0 < a and b < n - 1:  # measured against a small movement beside it
+            local = _local(s, spans, i, rest, short, small * moving)
+            if local is not None and local[1] - local[0] + 1 >= short:
+                a, b, threshold = local
         length = b - a + 1
+        long = length >= long_rest or length - sum(_borrowed(s, a, b, threshold, peaks, widths)) >= still * fps
         if a == 0 or b == n - 1:  # the take's own resting start or end
-            if length >= long_rest and length < n:
+            if long and length < n:
                 at_rest.append(b if a == 0 else a)
-        elif length >= long_rest:
+        elif long:
             at_rest += [a, b]
         elif length >= short:
             at_rest.append((a + b) // 2)

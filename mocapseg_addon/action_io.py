@@ -101,31 +101,58 @@ KEY_ATTRIBUTES = {
     "handle_right_type": 1, "easing": 1, "amplitude": 1, "back": 1, "period": 1, "type": 1,
 }  # fmt: skip
 FLOAT_ATTRIBUTES = {"co", "handle_left", "handle_right", "amplitude", "back", "period"}
+HANDLES = ("handle_left", "handle_right")
+#: handle types whose handles Blender sets itself whenever a curve changes (AUTO, VECTOR, AUTO_CLAMPED)
+DERIVED_HANDLES = (1, 2, AUTO_CLAMPED)
+
+
+def _buffer(attr: str, n: int) -> np.ndarray:
+    """A buffer in the type Blender stores ``attr`` in (float32, or one byte for the enums):
+    ``foreach_get``/``foreach_set`` copy those in one go, and convert any other value by value."""
+    return np.empty(n * KEY_ATTRIBUTES[attr], dtype=np.float32 if attr in FLOAT_ATTRIBUTES else np.uint8)
 
 
 @dataclass
 class Keys:
-    """Every attribute of every key of one F-curve, as arrays (floats as Blender stores them, float32)."""
+    """Every attribute of every key of one F-curve that the curve's shape depends on, as arrays.
+
+    Handles are left out when nothing uses them: no key is Bezier and
+    every handle type is one Blender recalculates from the keys before a
+    handle is ever used (after a change of interpolation, say).  On mocap
+    curves (linear keys, auto-clamped handles) that halves what a split
+    reads.
+    """
 
     values: dict[str, np.ndarray]
 
     @classmethod
-    def read(cls, fcurve: bpy.types.FCurve) -> Keys:
+    def read(cls, fcurve: bpy.types.FCurve, *, handles: bool | None = None) -> Keys:
+        """``handles``: read them (True), not (False), or when the curve's shape uses them (None)."""
         points = fcurve.keyframe_points
         n = len(points)
         values = {}
-        for attr, width in KEY_ATTRIBUTES.items():
-            out = np.empty(n * width, dtype=np.float32 if attr in FLOAT_ATTRIBUTES else np.int32)
+        for attr in sorted(KEY_ATTRIBUTES, key=lambda a: a in HANDLES):  # handles last: they may not be needed
+            if attr in HANDLES and handles is None:
+                handles = bool(
+                    np.any(values["interpolation"] == BEZIER)
+                    or not np.isin(values["handle_left_type"], DERIVED_HANDLES).all()
+                    or not np.isin(values["handle_right_type"], DERIVED_HANDLES).all()
+                )
+            if attr in HANDLES and not handles:
+                continue
+            out = _buffer(attr, n)
             points.foreach_get(attr, out)
-            values[attr] = out.reshape(n, width) if width > 1 else out
+            values[attr] = out.reshape(n, KEY_ATTRIBUTES[attr]) if KEY_ATTRIBUTES[attr] > 1 else out
         return cls(values)
 
     def __len__(self) -> int:
         return len(self.values["co"])
 
     def as_added(self, fresh: dict[str, np.ndarray]) -> frozenset[str]:
-        """The attributes (but ``co``) every key holds at ``fresh``'s value, what a freshly added key has."""
-        return frozenset(a for a, v in self.values.items() if a != "co" and np.all(v == fresh[a][0]))
+        """The attributes (but ``co``) every key holds at ``fresh``'s value, what a freshly added key has,
+        and those not read."""
+        unread = frozenset(KEY_ATTRIBUTES) - self.values.keys()
+        return unread | {a for a, v in self.values.items() if a != "co" and np.all(v == fresh[a][0])}
 
     @functools.cached_property
     def times(self) -> np.ndarray:
@@ -192,15 +219,17 @@ def _with_cut(keys: dict, frame: int, value: float) -> dict:
     like = before if before >= 0 else after
     new = {attr: v[like].copy() for attr, v in keys.items()}
     point = np.array([frame, value], dtype=np.float32)
-    new["co"], new["handle_left"], new["handle_right"] = point, point.copy(), point.copy()
-    new["handle_left_type"] = new["handle_right_type"] = np.int32(FREE)
+    new["co"] = point
+    if "handle_left" in keys:  # handles that matter: the new key's own, free; else Blender's to set, as beside it
+        new["handle_left"], new["handle_right"] = point.copy(), point.copy()
+        new["handle_left_type"] = new["handle_right_type"] = FREE
     if 0 <= before and after < n and keys["interpolation"][before] == BEZIER:
         co, left, right = keys["co"], keys["handle_left"], keys["handle_right"]
         at, new_left, new_right, outer_right, outer_left = _bezier_split(co[before], right[before], left[after],
                                                                          co[after], frame)  # fmt: skip
         new["co"] = np.array([frame, at[1]], dtype=np.float32)
         new["handle_left"], new["handle_right"] = new_left.astype(np.float32), new_right.astype(np.float32)
-        new["interpolation"] = np.int32(BEZIER)
+        new["interpolation"] = BEZIER
         right[before], keys["handle_right_type"][before] = outer_right, FREE
         left[after], keys["handle_left_type"][after] = outer_left, FREE
     return {attr: np.insert(v, after, new[attr], axis=0) for attr, v in keys.items()}
@@ -215,7 +244,7 @@ def fresh_key(fcurve: bpy.types.FCurve) -> dict[str, np.ndarray]:
     points = fcurve.keyframe_points
     points.add(1)
     try:
-        return Keys.read(fcurve).values
+        return Keys.read(fcurve, handles=True).values
     finally:
         points.clear()
 
@@ -224,7 +253,8 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
                 ends: tuple[float, float], as_added: frozenset[str] = frozenset()) -> None:  # fmt: skip
     """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]``, moved by ``shift`` frames.
 
-    Every attribute of the kept keys is written as it was, and no handle is
+    Every attribute of the kept keys that was read is written as it was
+    (handles only where the curve uses them, :class:`Keys`), and no handle is
     recalculated, so the piece plays exactly as the source over its frames.
     Where no key sits on ``first`` or ``last`` one is added there
     (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
@@ -238,7 +268,7 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
     # searched as float32, the keys' own type: a Python number would convert every key time, every call
     lo, hi = int(times.searchsorted(np.float32(first), "left")), int(times.searchsorted(np.float32(last), "right"))
     if lo < hi and times[lo] == first and times[hi - 1] == last:  # keys on both cuts: the keys as they are
-        unwritten = as_added - ({"handle_left", "handle_right"} if shift else set())  # moved handles are written
+        unwritten = as_added - (set(whole) & set(HANDLES) if shift else set())  # moved handles read are written
         part = {attr: v[lo:hi] for attr, v in whole.items() if attr not in unwritten}
     else:
         around = slice(max(lo - 1, 0), min(hi + 1, n))  # the keys inside and one beyond each end
@@ -248,10 +278,12 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
         part = {attr: v[inside] for attr, v in part.items()}
     if shift:
         offset = np.array([shift, 0], dtype=np.float32)
-        for attr in ("co", "handle_left", "handle_right"):
-            part[attr] = part[attr] + offset
+        for attr in ("co", *HANDLES):
+            if attr in part:
+                part[attr] = part[attr] + offset
     points = fcurve.keyframe_points
-    points.clear()
+    if len(points):
+        points.clear()
     points.add(len(part["co"]))
     for attr, v in part.items():
         points.foreach_set(attr, v.ravel())

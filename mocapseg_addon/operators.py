@@ -61,13 +61,6 @@ class ArmatureActionMixin:
             fields["merge_angle"] = None
         return core.Settings(**fields), {name: self.value(context, name) for name in READ_NAMES}
 
-    def detect(self, context: bpy.types.Context) -> core.Segmentation:
-        """Segment the active armature, and keep the result for the granularity slider."""
-        settings, reading = self.settings(context)
-        seg = api.segment(context.active_object, settings, scene=context.scene, **reading)
-        live.remember(context.active_object, seg, settings, reading, context.scene)
-        return seg
-
 
 def summary(seg: core.Segmentation) -> str:
     return (
@@ -221,25 +214,32 @@ class MOCAPSEG_OT_split_action(
         default="MARKERS",
     )
 
-    status = "Splitting: {done} of {total} primitives (Esc to cancel)"
+    status = "Splitting: {done} of {total} steps (Esc to cancel)"
     cancelled = "Split cancelled: nothing was made"
 
     def start(self, context: bpy.types.Context) -> None:
-        """The split as steps (see ``split.steps``), its first primitive made; or ActionError before anything."""
+        """The split as steps (see ``split.steps``), after a detection in steps when there is nothing to cut
+        at; the first step taken, so a problem is reported before anything runs."""
         obj = context.active_object
         out = {name: self.value(context, name) for name in OutputProperties.__annotations__}
+        options = {"name_template": out["name_template"], "start_at_one": out["start_at_one"], "nla": out["nla"]}
         cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
         self._seg = None
-        if not cuts:
-            self._seg = self.detect(context)
-            cuts = self._seg.boundary_frames.tolist()
-        self._run = api.split_steps(obj, cuts, name_template=out["name_template"],
-                                    start_at_one=out["start_at_one"], nla=out["nla"])  # fmt: skip
-        self._done, self._total = next(self._run)  # the checks, the reading, and the first primitive
+        self._run = api.split_steps(obj, cuts, **options) if cuts else self.detect_then_split(context, options)
+        self._done, self._total = next(self._run)
+
+    def detect_then_split(self, context: bpy.types.Context, options: dict[str, object]):
+        """A fresh detection's steps, then the split's at its boundaries (kept for the panel only at the end)."""
+        self._settings, self._reading = self.settings(context)
+        obj = context.active_object
+        seg = yield from api.segment_steps(obj, self._settings, scene=context.scene, **self._reading)
+        self._seg = seg
+        return (yield from api.split_steps(obj, seg, **options))
 
     def finish(self, context: bpy.types.Context, actions) -> set[str]:
         obj = context.active_object
         if self._seg is not None:
+            live.remember(obj, self._seg, self._settings, self._reading, context.scene)
             live.show(context, obj, self._seg, len(actions))
         elif context.window_manager.mocapseg_result.armature == obj.name:
             context.window_manager.mocapseg_result.actions = len(actions)

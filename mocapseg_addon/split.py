@@ -78,21 +78,26 @@ def steps(
     start_at_one: bool,
     nla: bool,
 ) -> Generator[tuple[int, int], None, Primitives]:
-    """Make the primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``, one per step.
+    """Make the primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``, in steps.
 
-    Yields ``(done, total)`` after each primitive and returns them all.  A
-    split of the same source made earlier is replaced when this one
-    finishes; closed before that (cancelled), it removes what it made and
-    leaves the earlier split as it was.  The source itself is never touched.
+    Yields ``(done, total)`` after reading each F-curve and after each
+    primitive, and returns the primitives.  A split of the same source made
+    earlier is replaced when this one finishes; closed before that
+    (cancelled), it removes what it made and leaves the earlier split as it
+    was.  The source itself is never touched.
     """
     source = obj.animation_data.action
     cuts = sorted({int(f) for f in frames if first < f < last})
     pieces = list(itertools.pairwise([first, *cuts, last]))
     primitive_names, shortened = names(name_template, source.name, pieces)
     curves = action_io.all_fcurves(source)
-    keys = [action_io.Keys.read(fc) for fc in curves]
-    if not any(len(k) for k in keys):
+    if not any(len(fc.keyframe_points) for fc in curves):
         raise ActionError(f"action '{source.name}' has no keyframes to split")
+    total = len(curves) + len(pieces)
+    keys = []
+    for fc in curves:
+        keys.append(action_io.Keys.read(fc))
+        yield len(keys), total
     edges = [first, *cuts, last]
     values = [action_io.cut_values(fc, edges) if len(k) else [0.0] * len(edges) for fc, k in zip(curves, keys)]
     track_name = _fit(source.name, TRACK_NAME_LIMIT - len(" primitives")) + " primitives"
@@ -122,7 +127,7 @@ def steps(
                 if len(k):
                     action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]), added)
             made.append(action)
-            yield len(made), len(pieces)
+            yield len(curves) + len(made), total
         for track in old_tracks:
             obj.animation_data.nla_tracks.remove(track)
         for action in old_actions:

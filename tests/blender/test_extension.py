@@ -513,6 +513,35 @@ def test_each_primitive_is_the_source_trimmed_with_every_curve_and_key_attribute
                 assert fc.evaluate(frame) == pytest.approx(src.evaluate(frame), abs=1e-6), (key, frame)
 
 
+def test_handles_are_copied_wherever_they_shape_the_curve(ext, fresh) -> None:
+    obj = import_bvh("131_03.bvh")
+    curves = fcurves(obj)
+    free, bezier, plain = curves[3], curves[4], curves[6]  # linear keys with the user's handles; Bezier; linear
+    kp = free.keyframe_points
+    for k in kp:
+        k.handle_left_type = k.handle_right_type = "FREE"
+    co = np.empty(2 * len(kp), dtype=np.float32)
+    kp.foreach_get("co", co)
+    kp.foreach_set("handle_left", co - np.tile(np.float32([0.3, -0.1]), len(kp)))
+    kp.foreach_set("handle_right", co + np.tile(np.float32([0.3, 0.2]), len(kp)))
+    for k in bezier.keyframe_points:
+        k.interpolation = "BEZIER"
+    bezier.update()  # auto-clamped handles, now in use
+    keys = ext.mocapseg_addon.action_io.Keys
+    assert "handle_left" in keys.read(free).values and "handle_left" in keys.read(bezier).values
+    assert "handle_left" not in keys.read(plain).values  # Blender sets them itself before they are ever used
+    bpy.ops.mocapseg.detect_boundaries()
+    assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+    made = [a for a in bpy.data.actions if a.get("mocapseg_source")]
+    for src in (free, bezier):
+        want = {round(k.co[0]): (tuple(k.handle_left), tuple(k.handle_right)) for k in src.keyframe_points}
+        for action in made:
+            fc = next(c for c in ext.mocapseg_addon.action_io.all_fcurves(action)
+                      if (c.data_path, c.array_index) == (src.data_path, src.array_index))  # fmt: skip
+            got = {round(k.co[0]): (tuple(k.handle_left), tuple(k.handle_right)) for k in fc.keyframe_points}
+            assert got == {f: want[f] for f in got}
+
+
 def test_a_stray_key_far_away_neither_stretches_the_take_nor_freezes_blender(ext, fresh) -> None:
     obj = import_bvh("13_32.bvh")
     features, first = reference_features(ext, obj)
@@ -545,8 +574,10 @@ def test_a_cancelled_split_leaves_nothing_half_made_and_the_earlier_split_as_it_
     first = api.split(obj, seg.boundary_frames.tolist()[:5], nla=True)
     earlier = {a.name: tuple(a.frame_range) for a in first}
     run = api.split_steps(obj, seg, nla=True)
-    progress = [next(run) for _ in range(4)]
-    assert progress[-1] == (4, seg.boundaries.size + 1)
+    curves = len(ext.mocapseg_addon.action_io.all_fcurves(obj.animation_data.action))
+    progress = [next(run) for _ in range(curves + 3)]  # each curve read, then three primitives made
+    assert progress == [(i, curves + seg.boundaries.size + 1) for i in range(1, curves + 4)]
+    assert len([a for a in bpy.data.actions if a.get("mocapseg_source")]) == len(first) + 3
     run.close()  # what Esc does in the panel
     made = {a.name: tuple(a.frame_range) for a in bpy.data.actions if a.get("mocapseg_source")}
     assert made == earlier

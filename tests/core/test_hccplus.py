@@ -18,10 +18,10 @@ from testdata import DATA
 FPS = 60.0
 
 
-def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=24) -> tuple[np.ndarray, list[int]]:
+def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=20) -> tuple[np.ndarray, list[int]]:
     """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between two strokes.
 
-    ``lead`` frames of rest at both ends (0.4 s by default, too short
+    ``lead`` frames of rest at both ends (1/3 s by default, too short
     to be cut) keep the filter's edge ringing out of the strokes.  The truth:
     the middle of each hold, or where two strokes touch.
     """
@@ -49,8 +49,8 @@ def overlapping(turn_degrees: float, overlap: float = 0.3, frames: int = 60) -> 
     ``turn_degrees``: the body slows between them but never stops.  Returns the path and the overlap's middle."""
     a = np.radians(turn_degrees)
     steps = np.array([[1.0, 0.0], [np.cos(a), np.sin(a)]])
-    starts = [24, 24 + round(frames * (1 - overlap))]
-    n = starts[1] + frames + 24
+    starts = [20, 20 + round(frames * (1 - overlap))]  # 1/3 s of rest at both ends, too short to be cut
+    n = starts[1] + frames + 20
     t = np.arange(n)[:, None]
     Z = sum(d * np.clip((tau := np.clip((t - s0) / frames, 0, 1)) ** 3 * (10 - 15 * tau + 6 * tau**2), 0, 1)
             for d, s0 in zip(steps, starts))  # fmt: skip
@@ -73,8 +73,21 @@ def test_a_long_hold_is_a_primitive_cut_where_the_body_stops_and_starts_and_neve
     assert len(plus) == 2, plus
     np.testing.assert_allclose(plus, [stop, start], atol=6)
     seg = core.segment(Z, FPS)  # the default method, with the strength of each cut
-    np.testing.assert_array_equal(seg.boundaries, plus)
+    np.testing.assert_array_equal(seg.boundaries, hccplus.boundaries(seg.trajectory, FPS))
     np.testing.assert_array_equal(seg.strengths, [180.0, 180.0])  # a rest never merges
+
+
+@pytest.mark.parametrize("stroke", [30, 90])
+def test_a_half_second_hold_is_a_primitive_whatever_the_movements_beside_it(stroke: int) -> None:
+    # the rest measured by the threshold holds the movements' slow ends too: a share of each
+    # movement, so long strokes (1.5 s) lend it more than short ones (0.5 s)
+    hold = 30
+    Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], frames=stroke, hold=hold, noise=1e-3)
+    stop, start = truth[0] - hold // 2, truth[0] + hold // 2
+    # cut where the speed falls below the rest threshold, as people cut: within the 1/6 s scored
+    np.testing.assert_allclose(hccplus.boundaries(Z, FPS), [stop, start], atol=10)
+    Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], frames=stroke, hold=hold // 2, noise=1e-3)
+    np.testing.assert_allclose(hccplus.boundaries(Z, FPS), truth, atol=3)  # half as long: one stop
 
 
 def test_a_long_rest_at_the_start_is_cut_where_the_motion_starts_a_short_one_not() -> None:
@@ -141,6 +154,6 @@ def test_its_levels_equal_the_literal_hcc_on_random_walks(seed: int, n: int, k: 
 
 def test_a_small_movement_between_two_stops_does_not_stretch_the_rests_beside_it() -> None:
     # a quarter-size stroke between two full ones: its slow start and end lie below the take's rest threshold
-    Z, truth = min_jerk_path([(0, 0), (1, 0), (1, 0.25), (0, 0.25)], hold=18, noise=1e-4)
+    Z, truth = min_jerk_path([(0, 0), (1, 0), (1, 0.25), (0, 0.25)], hold=24, noise=1e-4)
     np.testing.assert_allclose(hccplus.boundaries(Z, FPS), truth, atol=3)  # one cut per stop
     assert len(hccplus.boundaries(Z, FPS, small=0.0)) > len(truth)  # every rest measured against the take

@@ -159,6 +159,16 @@ class Keys:
         """The key times, contiguous (a strided column would be copied by every search)."""
         return np.ascontiguousarray(self.values["co"][:, 0])
 
+    def spans(self, edges: Sequence[int]) -> list[tuple[int, int, bool]]:
+        """For each piece between consecutive ``edges``: the slice of keys inside it, and whether keys sit
+        on both its ends; all pieces in two searches (searched as float32, the keys' own type)."""
+        at = np.asarray(edges, dtype=np.float32)
+        lo, hi = self.times.searchsorted(at, "left"), self.times.searchsorted(at, "right")
+        on = np.zeros(len(at), dtype=bool)
+        inside = lo < len(self.times)
+        on[inside] = self.times[lo[inside]] == at[inside]
+        return [(int(lo[i]), int(hi[i + 1]), bool(on[i] and on[i + 1])) for i in range(len(at) - 1)]
+
 
 def cut_values(fcurve: bpy.types.FCurve, frames: list[int]) -> list[float]:
     """The curve's own value (its keys, without modifiers) at each of ``frames``."""
@@ -250,7 +260,8 @@ def fresh_key(fcurve: bpy.types.FCurve) -> dict[str, np.ndarray]:
 
 
 def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shift: float,
-                ends: tuple[float, float], as_added: frozenset[str] = frozenset()) -> None:  # fmt: skip
+                ends: tuple[float, float], as_added: frozenset[str] = frozenset(),
+                span: tuple[int, int, bool] | None = None) -> None:  # fmt: skip
     """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]``, moved by ``shift`` frames.
 
     Every attribute of the kept keys that was read is written as it was
@@ -260,18 +271,16 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
     (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
     The attributes in ``as_added``, which every key of the curve holds at the
     value ``keyframe_points.add`` gives (:meth:`Keys.as_added`), are left as added: on
-    long takes the writes, not the keys, are what a split costs.
+    long takes the writes, not the keys, are what a split costs.  ``span`` is
+    the piece's entry of :meth:`Keys.spans`, worked out here when not given.
     """
     whole = keys.values
-    times = keys.times
-    n = len(times)
-    # searched as float32, the keys' own type: a Python number would convert every key time, every call
-    lo, hi = int(times.searchsorted(np.float32(first), "left")), int(times.searchsorted(np.float32(last), "right"))
-    if lo < hi and times[lo] == first and times[hi - 1] == last:  # keys on both cuts: the keys as they are
-        unwritten = as_added - (set(whole) & set(HANDLES) if shift else set())  # moved handles read are written
+    lo, hi, on_both = span if span is not None else keys.spans([first, last])[0]
+    if on_both:  # keys on both cuts: the keys as they are
+        unwritten = as_added - (whole.keys() & set(HANDLES) if shift else set())  # moved handles read are written
         part = {attr: v[lo:hi] for attr, v in whole.items() if attr not in unwritten}
     else:
-        around = slice(max(lo - 1, 0), min(hi + 1, n))  # the keys inside and one beyond each end
+        around = slice(max(lo - 1, 0), min(hi + 1, len(keys)))  # the keys inside and one beyond each end
         part = {attr: v[around].copy() for attr, v in whole.items()}
         part = _with_cut(_with_cut(part, first, ends[0]), last, ends[1])
         inside = (part["co"][:, 0] >= first) & (part["co"][:, 0] <= last)

@@ -117,15 +117,16 @@ def steps(
             fc.keyframe_points.clear()
         fresh = action_io.fresh_key(template_curves[0]) if template_curves else None
         as_added = [k.as_added(fresh) if fresh else frozenset() for k in keys]  # once per curve, not per piece
+        spans = [k.spans(edges) if len(k) else [] for k in keys]
         for i, (name, (a, b)) in enumerate(zip(primitive_names, pieces)):
             action = template.copy()
             action.name = name
             action.use_fake_user = True
             action[SOURCE_KEY] = source.name
             shift = 1 - a if start_at_one else 0
-            for fc, k, v, added in zip(action_io.all_fcurves(action), keys, values, as_added):
+            for fc, k, v, added, span in zip(action_io.all_fcurves(action), keys, values, as_added, spans):
                 if len(k):
-                    action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]), added)
+                    action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]), added, span[i])
             made.append(action)
             yield len(curves) + len(made), total
         for track in old_tracks:

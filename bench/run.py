@@ -363,7 +363,7 @@ for the full method) and on the synthetic evaluation seeds.
 
 ## How HCC+'s constants were chosen
 
-`bench/tune_hccplus.py`: a grid over `rest`, `hold`, `dip`, `gap` and the merge angle; of the points
+`bench/tune_hccplus.py`: a grid over `rest`, `hold`, `still`, `dip`, `gap` and the merge angle; of the points
 that meet the rule on the synthetic tuning seeds, the one best on the labels wins, chosen inside each
 fold of a leave-one-recording-out cross-validation:
 

@@ -3,9 +3,10 @@
 A copy keeps everything Blender keeps on an action and its F-curves
 (modifiers, mute, lock, groups, colours, extrapolation, slots, curves that
 animate no bone); the keys are then rewritten with every attribute they had
-(interpolation, easing, amplitude, back, period, handles and their types,
-keyframe type).  The source is copied once, emptied of keys, and that
-template is copied per primitive, so a split costs the keys it writes.
+(interpolation, easing, amplitude, back, period, handle types, keyframe
+type, and the handles wherever they shape the curve: :class:`.action_io.Keys`).
+The source is copied once, emptied of keys, and that template is copied per
+primitive, so a split costs the keys it writes.
 """
 
 import itertools
@@ -99,7 +100,10 @@ def steps(
         keys.append(action_io.Keys.read(fc))
         yield len(keys), total
     edges = [first, *cuts, last]
-    values = [action_io.cut_values(fc, edges) if len(k) else [0.0] * len(edges) for fc, k in zip(curves, keys)]
+    spans = [k.spans(edges) if len(k) else [] for k in keys]
+    # the curve's values at the cuts, for the keys added where no key sits on one
+    values = [action_io.cut_values(fc, edges) if not all(on for *_, on in span) else [0.0] * len(edges)
+              for fc, span in zip(curves, spans)]  # fmt: skip
     track_name = _fit(source.name, TRACK_NAME_LIMIT - len(" primitives")) + " primitives"
     old_actions, old_tracks = _earlier(obj, source, track_name)
     old_names = [a.name for a in old_actions]
@@ -117,7 +121,6 @@ def steps(
             fc.keyframe_points.clear()
         fresh = action_io.fresh_key(template_curves[0]) if template_curves else None
         as_added = [k.as_added(fresh) if fresh else frozenset() for k in keys]  # once per curve, not per piece
-        spans = [k.spans(edges) if len(k) else [] for k in keys]
         for i, (name, (a, b)) in enumerate(zip(primitive_names, pieces)):
             action = template.copy()
             action.name = name

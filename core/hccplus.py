@@ -109,13 +109,13 @@ def _slow_share(ratio: float) -> float:
     return float(start / np.sqrt(1 - np.sqrt(0.5)))  # the half-peak width is sqrt(1 - sqrt(1/2)) of the movement
 
 
-def _borrowed(s: np.ndarray, a: int, b: int, threshold: float, peaks: np.ndarray,
-              widths: np.ndarray) -> tuple[float, float]:  # fmt: skip
-    """Rows of the rest ``a..b`` that are the slow end of the movement before and the slow start of the one after."""
+def _borrowed(s: np.ndarray, a: int, b: int, threshold: float, peaks: np.ndarray, widths: np.ndarray) -> float:
+    """Rows of the rest ``a..b`` that are the slow end of the movement before it and the slow start of the one
+    after (``peaks`` of the speed, ``widths`` at half of each), when there is one."""
     before, after = np.searchsorted(peaks, a), np.searchsorted(peaks, b, "right")
     left = _slow_share(threshold / s[peaks[before - 1]]) * widths[before - 1] if before > 0 and a > 0 else 0.0
     right = _slow_share(threshold / s[peaks[after]]) * widths[after] if after < len(peaks) and b < len(s) - 1 else 0.0
-    return left, right
+    return left + right
 
 
 def cues(
@@ -141,7 +141,7 @@ def cues(
             if local is not None and local[1] - local[0] + 1 >= short:
                 a, b, threshold = local
         length = b - a + 1
-        long = length >= long_rest or length - sum(_borrowed(s, a, b, threshold, peaks, widths)) >= still * fps
+        long = length >= long_rest or length - _borrowed(s, a, b, threshold, peaks, widths) >= still * fps
         if a == 0 or b == n - 1:  # the take's own resting start or end
             if long and length < n:
                 at_rest.append(b if a == 0 else a)

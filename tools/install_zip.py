@@ -11,6 +11,7 @@ in any later session.
 from __future__ import annotations
 
 import os
+import shutil
 import sys
 from pathlib import Path
 
@@ -35,5 +36,8 @@ if __name__ == "__main__":
     code = main(sys.argv[1:])
     sys.stdout.flush()
     sys.stderr.flush()
-    # Blender 4.2 as a module crashes while shutting down after an install; everything is on disk by now
+    # Blender 4.2 as a module crashes while shutting down after an install; everything is on disk by now,
+    # but for the temporary folder Blender would have removed on the way out
+    if "bpy" in sys.modules:
+        shutil.rmtree(sys.modules["bpy"].app.tempdir, ignore_errors=True)
     os._exit(code)

@@ -130,19 +130,21 @@ class Keys:
         """``handles``: read them (True), not (False), or when the curve's shape uses them (None)."""
         points = fcurve.keyframe_points
         n = len(points)
-        values = {}
-        for attr in sorted(KEY_ATTRIBUTES, key=lambda a: a in HANDLES):  # handles last: they may not be needed
-            if attr in HANDLES and handles is None:
-                handles = bool(
-                    np.any(values["interpolation"] == BEZIER)
-                    or not np.isin(values["handle_left_type"], DERIVED_HANDLES).all()
-                    or not np.isin(values["handle_right_type"], DERIVED_HANDLES).all()
-                )
-            if attr in HANDLES and not handles:
-                continue
+
+        def get(attr: str) -> np.ndarray:
             out = _buffer(attr, n)
             points.foreach_get(attr, out)
-            values[attr] = out.reshape(n, KEY_ATTRIBUTES[attr]) if KEY_ATTRIBUTES[attr] > 1 else out
+            return out.reshape(n, KEY_ATTRIBUTES[attr]) if KEY_ATTRIBUTES[attr] > 1 else out
+
+        values = {attr: get(attr) for attr in KEY_ATTRIBUTES if attr not in HANDLES}
+        if handles is None:
+            handles = bool(
+                np.any(values["interpolation"] == BEZIER)
+                or not np.isin(values["handle_left_type"], DERIVED_HANDLES).all()
+                or not np.isin(values["handle_right_type"], DERIVED_HANDLES).all()
+            )
+        if handles:
+            values.update({attr: get(attr) for attr in HANDLES})
         return cls(values)
 
     def __len__(self) -> int:
@@ -259,10 +261,10 @@ def fresh_key(fcurve: bpy.types.FCurve) -> dict[str, np.ndarray]:
         points.clear()
 
 
-def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shift: float,
-                ends: tuple[float, float], as_added: frozenset[str] = frozenset(),
-                span: tuple[int, int, bool] | None = None) -> None:  # fmt: skip
-    """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]``, moved by ``shift`` frames.
+def write_range(fcurve: bpy.types.FCurve, keys: Keys, span: tuple[int, int, bool], first: int, last: int,
+                shift: float, ends: tuple[float, float], as_added: frozenset[str] = frozenset()) -> None:  # fmt: skip
+    """Replace ``fcurve``'s keys with ``keys`` inside ``[first, last]`` (``span``, that piece's entry of
+    :meth:`Keys.spans`), moved by ``shift`` frames.
 
     Every attribute of the kept keys that was read is written as it was
     (handles only where the curve uses them, :class:`Keys`), and no handle is
@@ -271,11 +273,10 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, first: int, last: int, shi
     (:func:`_with_cut`; ``ends`` are the curve's values at the two frames).
     The attributes in ``as_added``, which every key of the curve holds at the
     value ``keyframe_points.add`` gives (:meth:`Keys.as_added`), are left as added: on
-    long takes the writes, not the keys, are what a split costs.  ``span`` is
-    the piece's entry of :meth:`Keys.spans`, worked out here when not given.
+    long takes the writes, not the keys, are what a split costs.
     """
     whole = keys.values
-    lo, hi, on_both = span if span is not None else keys.spans([first, last])[0]
+    lo, hi, on_both = span
     if on_both:  # keys on both cuts: the keys as they are
         unwritten = as_added - (whole.keys() & set(HANDLES) if shift else set())  # moved handles read are written
         part = {attr: v[lo:hi] for attr, v in whole.items() if attr not in unwritten}

@@ -129,7 +129,7 @@ def steps(
             shift = 1 - a if start_at_one else 0
             for fc, k, v, added, span in zip(action_io.all_fcurves(action), keys, values, as_added, spans):
                 if len(k):
-                    action_io.write_range(fc, k, a, b, shift, (v[i], v[i + 1]), added, span[i])
+                    action_io.write_range(fc, k, span[i], a, b, shift, (v[i], v[i + 1]), added)
             made.append(action)
             yield len(curves) + len(made), total
         for track in old_tracks:

@@ -6,7 +6,10 @@
 Run with --help for every option; the segmentation options are the fields of
 ``core.Settings``, with its defaults.  Exit status: 0 every take done (or
 already up to date), 1 some takes failed (each is a row of ``summary.csv``
-with its cause), 2 bad usage (one message, nothing done).
+with its cause), 2 bad usage (one message, nothing done), 130 stopped by
+SIGINT (Ctrl-C) and 143 by SIGTERM: no new take starts, the takes in flight
+are stopped (rows ``interrupted``), no partial file stays, and
+``summary.csv`` holds what was done.
 
 This process only plans and collects: ``--jobs`` long-lived Blender workers
 (``mocapseg_batch_worker.py``) take the takes one after another, each from
@@ -21,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import glob
 import hashlib
 import importlib
 import io
@@ -28,6 +32,7 @@ import json
 import math
 import os
 import queue
+import signal
 import subprocess
 import sys
 import tempfile
@@ -47,6 +52,11 @@ READ_OPTIONS = ("bones", "include_root_location", "fps")
 OUTPUT_OPTIONS = ("marker_prefix", "name_template", "start_at_one", "nla")
 EXPORTS = {"gltf": ".gltf", "fbx": ".fbx"}
 OK, FAILED, USAGE = 0, 1, 2
+#: the exit status after a signal stopped the run: 128 + its number, as shells report it
+STOPPED = {signal.SIGINT: 130, signal.SIGTERM: 143}
+READY = "@@mocapseg-ready"
+#: seconds a worker may take to start Blender and load mocapseg, not counted in --timeout
+STARTUP_TIMEOUT = 300.0
 
 
 def package():
@@ -81,13 +91,15 @@ def parser(core) -> argparse.ArgumentParser:
     )
     ap.add_argument("inputs", nargs="*", type=Path, help="BVH files or folders (searched recursively)")
     ap.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
-    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="worker processes (default: cores)")
+    ap.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                    help="worker processes, at most one per core (default: cores)")  # fmt: skip
     ap.add_argument("--force", action="store_true", help="redo every take, even those up to date")
     ap.add_argument("--split", action="store_true", help="also split each take into one action per primitive")
     ap.add_argument("--export", action="append", choices=tuple(EXPORTS), default=[],
                     help="also write <take>.gltf / <take>.fbx with one clip per primitive (needs --split)")  # fmt: skip
     ap.add_argument("--plots", action="store_true", help="also draw a PNG per take (needs matplotlib, dev venv)")
-    ap.add_argument("--timeout", type=float, default=900.0, help="seconds one take may take (default: 900)")
+    ap.add_argument("--timeout", type=float, default=900.0,
+                    help="seconds one take's own work may take, Blender's start-up aside (default: 900)")  # fmt: skip
     ap.add_argument("--worker-takes", type=int, default=0,
                     help="start a fresh worker after this many takes (default 0: never)")  # fmt: skip
     for name in core.settings.FIELDS:
@@ -127,8 +139,12 @@ def check(args: argparse.Namespace, core) -> tuple[object | None, str | None]:
         return None, "--nla lays out the primitives of --split: add --split"
     if args.export and not args.split:
         return None, "--export writes one clip per primitive action: add --split"
-    if args.jobs < 1 or args.worker_takes < 0 or not args.timeout > 0:
-        return None, "--jobs must be at least 1, --worker-takes at least 0 and --timeout positive"
+    if args.jobs < 1:
+        return None, f"--jobs {args.jobs}: at least one worker is needed"
+    if args.worker_takes < 0:
+        return None, f"--worker-takes {args.worker_takes}: 0 (never restart a worker) or a positive count"
+    if not (math.isfinite(args.timeout) and args.timeout > 0):
+        return None, f"--timeout {args.timeout:g}: a positive number of seconds"
     if not args.marker_prefix:
         return None, "--marker-prefix must not be empty"
     try:
@@ -252,6 +268,14 @@ def every_output(take: Take, out: Path) -> list[Path]:
     return [base.with_suffix(s) for s in (".json", ".blend", ".png", ".gltf", ".bin", ".fbx")]
 
 
+def remove_partials(take: Take, out: Path) -> None:
+    """Every temporary file a worker writes for ``take`` (``.<name>.partial-<pid><suffix>``, and Blender's own
+    ``...blend@``), left by a take that was stopped or a run that was killed."""
+    base = out / take.name
+    for path in base.parent.glob(f".{glob.escape(base.name)}.partial-*"):
+        path.unlink(missing_ok=True)
+
+
 MAGIC = {".blend": (b"BLENDER", b"\x28\xb5\x2f\xfd", b"\x1f\x8b"), ".png": (b"\x89PNG",), ".fbx": (b"Kaydara FBX",)}
 
 
@@ -290,21 +314,29 @@ def worker_command(package_name: str) -> list[str]:
 
 
 class Worker:
-    """One long-lived Blender process and the lines it answers with."""
+    """One long-lived Blender process and the lines it answers with.
+
+    It says when it is ready (Blender started, mocapseg imported), so a
+    take's timeout counts the take's own work only.
+    """
 
     def __init__(self, command: list[str]) -> None:
         self.proc = subprocess.Popen(command, stdin=subprocess.PIPE, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
         self.answers: queue.Queue[dict | None] = queue.Queue()
         self.errors: deque[str] = deque(maxlen=20)
         self.takes = 0
+        self.ready = threading.Event()
         threading.Thread(target=self._read, daemon=True).start()
         threading.Thread(target=self._drain, daemon=True).start()
 
     def _read(self) -> None:
         for raw in self.proc.stdout:
             line = raw.decode("utf-8", "replace")
-            if RESULT in line:
+            if line.startswith(READY):
+                self.ready.set()
+            elif RESULT in line:
                 self.answers.put(json.loads(line.split(RESULT, 1)[1]))
+        self.ready.set()
         self.answers.put(None)  # the process has gone
 
     def _drain(self) -> None:
@@ -314,6 +346,9 @@ class Worker:
     def ask(self, job: dict, timeout: float) -> dict:
         """The worker's answer to ``job``; a crash or a timeout becomes the take's error (and ends the worker)."""
         self.takes += 1
+        if not self.ready.wait(STARTUP_TIMEOUT):
+            self.stop()
+            return {"error": f"the worker did not start within {STARTUP_TIMEOUT:g} s (it was stopped)"}
         try:
             self.proc.stdin.write((json.dumps(job) + "\n").encode())
             self.proc.stdin.flush()
@@ -327,7 +362,7 @@ class Worker:
             code = self.proc.wait()
             cause = f"killed by signal {-code}" if code < 0 else f"exited with status {code}"
             last = next((e for e in reversed(self.errors) if e.strip()), "")
-            return {"error": f"the worker crashed ({cause})" + (f": {last}" if last else "")}
+            return {"error": f"the worker crashed ({cause})" + (f": {last}" if last else ""), "crashed": True}
         return answer
 
     def alive(self) -> bool:
@@ -347,8 +382,27 @@ class Worker:
                 self.stop()
 
 
-def run_jobs(jobs: list[dict], args: argparse.Namespace, package_name: str, report) -> None:
-    """Hand ``jobs`` to ``--jobs`` workers; ``report(job, answer)`` for each as it finishes."""
+class Stop:
+    """SIGINT and SIGTERM: no new take starts and the workers in flight are stopped (``run_jobs`` asks)."""
+
+    def __init__(self) -> None:
+        self.signal: int | None = None
+        self.workers: set[Worker] = set()
+        self.lock = threading.Lock()
+
+    def __call__(self, signum: int, frame) -> None:
+        self.signal = signum
+        with self.lock:
+            for worker in self.workers:
+                if worker.alive():
+                    worker.proc.kill()
+
+    def __bool__(self) -> bool:
+        return self.signal is not None
+
+
+def run_jobs(jobs: list[dict], args: argparse.Namespace, package_name: str, report, stop: Stop) -> None:
+    """Hand ``jobs`` to ``--jobs`` workers; ``report(job, answer)`` for each as it finishes, until ``stop``."""
     todo: queue.Queue[dict] = queue.Queue()
     for job in jobs:
         todo.put(job)
@@ -356,7 +410,7 @@ def run_jobs(jobs: list[dict], args: argparse.Namespace, package_name: str, repo
 
     def serve() -> None:
         worker = None
-        while True:
+        while not stop:
             try:
                 job = todo.get_nowait()
             except queue.Empty:
@@ -367,6 +421,10 @@ def run_jobs(jobs: list[dict], args: argparse.Namespace, package_name: str, repo
                 except OSError as exc:
                     report(job, {"error": f"could not start a worker ({exc.strerror or exc}: {command[0]})"})
                     continue
+                with stop.lock:
+                    stop.workers.add(worker)
+                if stop:  # the signal came while it started
+                    worker.stop()
             report(job, worker.ask(job, args.timeout))
             if args.worker_takes and worker.takes >= args.worker_takes:
                 worker.close()
@@ -378,7 +436,8 @@ def run_jobs(jobs: list[dict], args: argparse.Namespace, package_name: str, repo
     for t in threads:
         t.start()
     for t in threads:
-        t.join()
+        while t.is_alive():  # joined in slices, so the main thread is free to take a signal
+            t.join(0.2)
 
 
 # --- the run ---------------------------------------------------------------------------------------------
@@ -406,12 +465,15 @@ def write_summary(out: Path, rows: dict[str, dict]) -> None:
             merged = {r["take"]: r for r in csv.DictReader(fh)}
     except (OSError, UnicodeDecodeError, csv.Error):
         pass
-    merged = {k: r for k, r in merged.items() if r.get("status") == "failed" or (out / f"{k}.json").exists()}
+    merged = {k: r for k, r in merged.items()
+              if r.get("status") in ("failed", "interrupted") or (out / f"{k}.json").exists()}  # fmt: skip
     merged.update({printable(k): v for k, v in rows.items()})  # this run's, under names that print
     buffer = io.StringIO()
     writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
     writer.writerows(merged[k] for k in sorted(merged))
+    for stale in out.glob(f".{SUMMARY_CSV}.partial-*"):  # a killed run's
+        stale.unlink(missing_ok=True)
     atomic_write(out / SUMMARY_CSV, buffer.getvalue())
 
 
@@ -427,6 +489,10 @@ def run(args: argparse.Namespace, mocapseg) -> int:
     options = {"settings": settings.to_dict(), "read": read, "output": output, "split": args.split,
                "plots": args.plots, "export": sorted(args.export)}  # fmt: skip
     out = args.out.resolve()
+    cores = os.cpu_count() or 1
+    if args.jobs > cores:
+        print(f"mocapseg_batch: --jobs {args.jobs} on {cores} cores: running {cores} workers", flush=True)
+        args.jobs = cores
     takes = find_takes(args.inputs)
     if not takes:
         print("mocapseg_batch: error: no BVH files found in " + ", ".join(map(str, args.inputs)), file=sys.stderr)
@@ -440,8 +506,8 @@ def run(args: argparse.Namespace, mocapseg) -> int:
         with lock:
             rows[name] = row
             done[0] += 1
-            ok = row["status"] != "failed"
-            detail = f"{row.get('boundaries', '?')} boundaries" if ok else f"FAILED: {row['error']}"
+            detail = {"failed": f"FAILED: {row['error']}", "interrupted": "stopped before it finished"}.get(
+                row["status"], f"{row.get('boundaries', '?')} boundaries")  # fmt: skip
             print(f"[{done[0]}/{len(takes)}] {printable(name)}: {row['status']}, {detail}", flush=True)
 
     def failed(take: Take, error: str) -> None:
@@ -461,12 +527,12 @@ def run(args: argparse.Namespace, mocapseg) -> int:
             failed(take, _explain(exc))
             continue
         paths = outputs_of(take, out, args)
+        remove_partials(take, out)
         for path in set(every_output(take, out)) - files_of(paths):
             path.unlink(missing_ok=True)  # outputs this run no longer asks for
         if not args.force and up_to_date(take, paths, options, version):
             finish(take.name, row_from_summary(take.name, "skipped", json.loads(paths["json"].read_text())))
             continue
-        paths["json"].unlink(missing_ok=True)
         paths["json"].parent.mkdir(parents=True, exist_ok=True)
         jobs.append({"name": take.name, "source": take.real,
                      "input": take.record, "version": version, "options": options, "settings": settings.to_dict(),
@@ -474,16 +540,33 @@ def run(args: argparse.Namespace, mocapseg) -> int:
                      "export": sorted(args.export), "outputs": {k: str(p) for k, p in paths.items()}})  # fmt: skip
     by_name = {t.name: t for t in takes}
 
+    stop = Stop()
+
     def report(job: dict, answer: dict) -> None:
+        take = by_name[job["name"]]
         if "summary" in answer:
             finish(job["name"], row_from_summary(job["name"], "ok", answer["summary"]))
+        elif stop and answer.get("crashed"):  # stopped by the signal, not by its own fault
+            remove_partials(take, out)
+            finish(take.name, {"take": printable(take.name), "status": "interrupted",
+                               "source": printable(str(take.source)), "error": "stopped by a signal"})  # fmt: skip
         else:
-            failed(by_name[job["name"]], answer["error"])
+            failed(take, answer["error"])
 
-    run_jobs(jobs, args, mocapseg.__name__, report)
+    previous = {sig: signal.signal(sig, stop) for sig in STOPPED}
+    try:
+        run_jobs(jobs, args, mocapseg.__name__, report, stop)
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
     write_summary(out, rows)
     bad = sum(r["status"] == "failed" for r in rows.values())
-    print(f"mocapseg_batch: {len(rows) - bad} of {len(rows)} takes done in {time.perf_counter() - start:.1f} s; "
+    seconds = time.perf_counter() - start
+    if stop:
+        print(f"mocapseg_batch: stopped by {signal.Signals(stop.signal).name}: {len(rows) - bad} of {len(takes)} "
+              f"takes done in {seconds:.1f} s; summary in {out / SUMMARY_CSV}", flush=True)  # fmt: skip
+        return STOPPED[stop.signal]
+    print(f"mocapseg_batch: {len(rows) - bad} of {len(rows)} takes done in {seconds:.1f} s; "
           f"summary in {out / SUMMARY_CSV}", flush=True)  # fmt: skip
     return FAILED if bad else OK
 
@@ -504,7 +587,16 @@ def main() -> int:
             file=sys.stderr,
         )
         return USAGE
-    mocapseg = package()
+    try:
+        mocapseg = package()
+    except ImportError:
+        print(
+            "mocapseg_batch: error: mocapseg is not installed. In Blender, install the extension zip "
+            "(make extension); with the bpy module, run from the dev venv (make test builds it: "
+            ".venvs/dev/bin/python -m mocapseg_batch), which holds this checkout as the package mocapseg.",
+            file=sys.stderr,
+        )
+        return USAGE
     core = importlib.import_module(f"{mocapseg.__name__}.core")
     try:
         args = parser(core).parse_args(script_arguments(sys.argv))

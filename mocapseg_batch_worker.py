@@ -22,6 +22,7 @@ import traceback
 from pathlib import Path
 
 RESULT = "@@mocapseg-result "
+READY = "@@mocapseg-ready"
 #: frame rates a take's rate is rounded to when within 0.01 % (the BVH importer gives 120.00048 for 1/120 s)
 COMMON_RATES = (10, 12, 15, 23.976, 24, 25, 29.97, 30, 48, 50, 59.94, 60, 72, 90, 100, 120, 144, 180, 240, 250,
                 300, 360, 480, 500, 960, 1000)  # fmt: skip
@@ -190,9 +191,12 @@ def export(job: dict, obj, outputs: dict[str, Path]) -> dict[str, list[str]]:
 
 def serve(package: str) -> int:
     """Answer jobs from standard input until it closes, with the mocapseg package the parent named."""
+    # Ctrl-C reaches the whole process group: the parent decides, stopping the workers it must
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
     import bpy  # noqa: F401  (Blender first: the installed extension is importable only then)
 
     mocapseg = importlib.import_module(package)
+    print(READY, flush=True)  # the parent's timeout for each take starts from here
     for line in sys.stdin:
         if not line.strip():
             continue

@@ -11,9 +11,10 @@ speed, measured against the take's typical moving speed (its 90th
 percentile, so a take that rests half the time is read like one that never
 does):
 
-- **rests**: runs slower than ``rest`` x that speed (pauses shorter than
-  ``gap`` seconds closed).  A long rest is a primitive of its own, cut where
-  the body stops and where it starts again, never inside; a shorter one is
+- **rests**: runs slower than ``rest`` x that speed, and always those slower
+  than :data:`REST_FLOOR` (pauses shorter than ``gap`` seconds closed).  A
+  long rest is a primitive of its own, cut where the body stops and where
+  it starts again, never inside; a shorter one is
   cut once, in its middle.  A rest is long when it lasts ``hold`` seconds,
   or when the body is still for ``still`` seconds of it: the run below the
   threshold also holds the slow end and start of the movements beside it,
@@ -64,6 +65,9 @@ MOVING_PERCENTILE = 90.0
 #: a movement peaking below this share of the typical moving speed is small: the rests beside it are
 #: measured against its own peak
 SMALL = 0.5
+#: the body rests below this speed (feature units per second) whatever the take's own speeds: sensor noise
+#: in a take that mostly holds still is not motion.  Real takes rest at 0.23 or more (bench/results.md)
+REST_FLOOR = 0.2
 
 
 def _close(mask: np.ndarray, gap: int) -> np.ndarray:
@@ -129,13 +133,14 @@ def cues(
     if moving <= 0:
         return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
     long_rest, short = hold * fps, max(1, round(gap * fps))
-    resting = _close(s < rest * moving, short)
-    peaks, _ = signal.find_peaks(s, prominence=rest * moving)
+    floor = max(rest * moving, REST_FLOOR / fps)  # the speed is per row
+    resting = _close(s < floor, short)
+    peaks, _ = signal.find_peaks(s, prominence=floor)
     widths = signal.peak_widths(s, peaks, rel_height=0.5)[0]
     at_rest, brief = [], []
     spans = runs(resting)
     for i, (a, b) in enumerate(spans):
-        threshold = rest * moving
+        threshold = floor
         if 0 < a and b < n - 1:  # measured against a small movement beside it
             local = _local(s, spans, i, rest, short, small * moving)
             if local is not None and local[1] - local[0] + 1 >= short:

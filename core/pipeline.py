@@ -84,6 +84,17 @@ def _method(Z: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
     return baselines.curvature_boundaries(Z, fps)
 
 
+#: a take whose reduced trajectory never moves faster than this (feature units per second: about 35 degrees
+#: per second at one joint) holds still: every method finds no boundary in it, as sensor noise or the
+#: filter's rounding only points anywhere.  Real takes peak at 2.7 or more, 0.1-degree noise at under 0.2
+STILL_SPEED = 0.4
+
+
+def still(Z: np.ndarray, fps: float) -> bool:
+    """Whether the take holds still: no motion, only noise (see :data:`STILL_SPEED`)."""
+    return float(baselines.speed(Z).max()) * fps < STILL_SPEED
+
+
 #: the methods whose every granularity is one comparison with their levels (see :func:`core.hcc.levels`)
 HIERARCHIES = {"hcc": lambda Z, fps: hcc.levels(Z), "hcc+": hccplus.levels}
 
@@ -92,6 +103,8 @@ def _cuts(
     Z: np.ndarray, fps: float, settings: Settings, levels: np.ndarray | None
 ) -> tuple[np.ndarray, np.ndarray, np.ndarray | None]:
     """Boundaries and strengths at ``settings``' granularity (and HCC's levels, computed when not given)."""
+    if still(Z, fps):
+        return np.empty(0, dtype=np.int64), np.empty(0), np.zeros(len(Z)) if settings.method in HIERARCHIES else None
     if settings.method in HIERARCHIES:
         if levels is None:
             levels = HIERARCHIES[settings.method](Z, fps)

@@ -29,8 +29,8 @@ __all__ = [
     "split_steps", "write_markers",
 ]
 
-#: the scene property recording every marker this add-on made, and for which take
-MARKER_RECORD = markers.RECORD
+#: the scene's collection recording every marker this add-on made, and for which take (armature and action)
+MARKER_RECORDS = markers.RECORDS
 
 
 def scene_fps(scene: bpy.types.Scene) -> float:
@@ -130,7 +130,7 @@ def marker_boundaries(scene: bpy.types.Scene, obj: bpy.types.Object, prefix: str
     action = obj.animation_data.action if obj and obj.animation_data else None
     if action is None:
         raise ActionError("no action to split")
-    first, last = pose_features.rotation_range(pose_features.rotation_curves(obj), action.name)
+    first, last = pose_features.rotation_span(obj)
     return markers.cuts(scene, markers.take_of(obj), prefix, first, last)
 
 
@@ -172,7 +172,7 @@ def split_steps(
     earlier split of the same source as it was.
     """
     # the frames segmented: what the bones' rotation curves span (a stray key elsewhere does not stretch it)
-    first, last = pose_features.rotation_range(pose_features.rotation_curves(obj), obj.animation_data.action.name)
+    first, last = pose_features.rotation_span(obj)
     frames = boundaries.boundary_frames.tolist() if isinstance(boundaries, core.Segmentation) else list(boundaries)
     return split_module.steps(obj, frames, first=first, last=last, name_template=name_template,
                               start_at_one=start_at_one, nla=nla)  # fmt: skip

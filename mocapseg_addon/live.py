@@ -1,51 +1,76 @@
-"""The granularity slider: the last detection of each armature, re-cut at once when the panel's
-*Granularity* or *Minimum Length* moves, without reading the action or clustering again.
+"""The granularity slider: the last Detect of each armature, re-cut at once when the panel's *Granularity*
+or *Minimum Length* moves, without sampling the action or clustering again.
 
 HCC's and HCC+'s levels hold every granularity (``core.hcc.levels``), so a new merge
 angle or minimum length is ``Segmentation.at``: a comparison and a pass over
-the boundaries.  A cached detection is used only while everything else it
-was made from is unchanged (action, bones, features, filter, fps); otherwise
-the slider leaves the markers alone until the next Detect.
+the boundaries.  A detection is re-cut only while it still describes the
+take: the same armature and action (as data-blocks), the same settings
+but the granularity, the same frame rate, and the same keys and bones read
+(:func:`.pose_features.fingerprint`, which copies the keys out but never
+samples them).  Otherwise the slider changes nothing and the panel says why
+(``MocapsegResult.note``); it never raises into Blender's property update.
+A Split's own detection is not Detect's, and is never re-cut into markers.
 """
 
 import bpy
 
 from .. import core
-from . import api
+from . import api, pose_features
+from .action_io import ActionError
 
 #: the panel's options that say how the action is read, beside the ``core.Settings`` fields
 READ_NAMES = ("bones", "include_root_location", "fps")
+#: what a cached detection was made from, in the order the slider reports a change
+KEY_PARTS = ("action", "settings", "reading", "frame rate", "keys or bones")
 
-#: armature name -> (what the detection was made from, the detection)
-_cache: dict[str, tuple[tuple, core.Segmentation]] = {}
+#: armature (``session_uid``: the same object across renames and undo) -> (what Detect read, its detection)
+_cache: dict[int, tuple[tuple, core.Segmentation]] = {}
 
 
 def _key(obj: bpy.types.Object, settings: core.Settings, reading: dict, scene: bpy.types.Scene) -> tuple:
     action = obj.animation_data.action if obj.animation_data else None
     fixed = {k: v for k, v in settings.to_dict().items() if k not in ("merge_angle", "min_length")}
+    prints = pose_features.fingerprint(obj, bones=reading["bones"],
+                                       include_root_location=reading["include_root_location"])  # fmt: skip
     return (
-        action.as_pointer() if action else None,
-        action.name if action else None,
+        action.session_uid if action else None,
         tuple(sorted(fixed.items())),
         tuple(sorted(reading.items())),
         api.scene_fps(scene),
+        prints,
     )
 
 
 def remember(obj: bpy.types.Object, seg: core.Segmentation, settings: core.Settings, reading: dict,
              scene: bpy.types.Scene) -> None:  # fmt: skip
-    _cache[obj.name] = (_key(obj, settings, reading, scene), seg)
+    """Keep Detect's detection of ``obj`` for the slider, with what it was made from."""
+    _cache[obj.session_uid] = (_key(obj, settings, reading, scene), seg)
 
 
-def cached(obj: bpy.types.Object | None, settings: core.Settings, reading: dict,
-           scene: bpy.types.Scene) -> core.Segmentation | None:  # fmt: skip
-    """The armature's last detection if it was made from these settings (granularity aside), else None."""
-    if obj is None or obj.name not in _cache:
-        return None
-    key, seg = _cache[obj.name]
-    if key != _key(obj, settings, reading, scene):
-        del _cache[obj.name]
-        return None
+def forget() -> None:
+    """Drop every kept detection: after Clear the slider has no markers to re-cut until the next Detect."""
+    _cache.clear()
+
+
+def recut(obj: bpy.types.Object | None, group: bpy.types.PropertyGroup, scene: bpy.types.Scene) -> core.Segmentation:
+    """``obj``'s Detect at the panel's granularity, its markers rewritten; :class:`ActionError` saying why not."""
+    if obj is None or obj.type != "ARMATURE":
+        raise ActionError("Granularity re-cuts the active armature's last Detect: make an armature active")
+    if obj.session_uid not in _cache:
+        raise ActionError(f"'{obj.name}' has no Detect to re-cut (a Split's own detection is not kept): run Detect")
+    try:
+        settings = core.Settings(**{name: getattr(group, name) for name in core.settings.FIELDS})
+    except ValueError as exc:
+        raise ActionError(str(exc)) from None
+    reading = {name: getattr(group, name) for name in READ_NAMES}
+    made_from, seg = _cache[obj.session_uid]
+    now = _key(obj, settings, reading, scene)
+    changed = [part for part, a, b in zip(KEY_PARTS, made_from, now) if a != b]
+    if changed:
+        raise ActionError(f"the {' and '.join(changed)} of '{obj.name}' changed since its Detect: run Detect again")
+    seg = seg.at(merge_angle=settings.merge_angle, min_length=settings.min_length)
+    api.write_markers(scene, seg, group.marker_prefix, obj)
+    _cache[obj.session_uid] = (made_from, seg)
     return seg
 
 
@@ -55,25 +80,25 @@ def method_changed(group: bpy.types.PropertyGroup, context: bpy.types.Context) -
 
 
 def regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    """Property update of the panel's Granularity and Minimum Length: re-cut the cached detection."""
+    """Property update of the panel's Granularity and Minimum Length: re-cut the cached detection, or say
+    in the panel why not.  Nothing escapes into Blender (which would print a traceback and tell the user nothing)."""
     obj = context.active_object
+    note = ""
     try:
-        settings = core.Settings(**{name: getattr(group, name) for name in core.settings.FIELDS})
-    except ValueError:
-        return
-    reading = {name: getattr(group, name) for name in READ_NAMES}
-    seg = cached(obj, settings, reading, context.scene)
-    if seg is None:
-        return
-    seg = seg.at(merge_angle=settings.merge_angle, min_length=settings.min_length)
-    api.write_markers(context.scene, seg, group.marker_prefix, obj)
-    remember(obj, seg, settings, reading, context.scene)
-    show(context, obj, seg)
+        seg = recut(obj, group, context.scene)
+    except ActionError as exc:
+        note = f"Granularity changed nothing: {exc}"
+    except Exception as exc:  # a bug: reported in the panel all the same, the markers as they were
+        note = f"Granularity failed ({exc.__class__.__name__}: {exc}); the markers are as they were"
+    else:
+        show(context, obj, seg)
+    context.window_manager.mocapseg_result.note = note
 
 
 def show(context: bpy.types.Context, obj: bpy.types.Object, seg: core.Segmentation, actions: int = 0) -> None:
     """The panel's summary and list of primitives (window-manager state: never saved with the file)."""
     result = context.window_manager.mocapseg_result
+    result.armature_uid, result.note = obj.session_uid, ""
     result.armature, result.action, result.method = obj.name, obj.animation_data.action.name, seg.method
     result.boundaries, result.components = seg.boundaries.size, seg.components
     result.variance, result.seconds, result.actions = seg.explained_variance, seg.timings["total"], actions

@@ -1,47 +1,76 @@
 """Timeline markers per take: each marker the add-on makes is recorded with the armature and action it is for.
 
 Markers belong to the scene, and a scene can hold several takes.  The
-record (one JSON string on the scene: name, frame, armature, action per
-marker) lets Detect replace only its own take's markers, lets Split tell a
-take's markers from another's, and lets the user's own markers (and ours
-they moved or renamed: theirs now) stay untouched.
+record (a list on the scene: name, frame, and pointers to the armature and
+the action, ID properties that Blender keeps pointing at the same data-blocks
+across renames and saving) lets Detect replace only its own take's markers,
+lets Split tell a take's markers from another's, and lets the user's own
+markers (and ours they moved or renamed: theirs now) stay untouched.  A take
+is its armature and action as data-blocks, so renaming either, duplicating
+a take or importing a file twice never mixes two takes.
+
+Markers have no identity of their own: two takes' markers may share a name
+and a frame, and are then told apart by how many of each the record holds.
 """
 
+from __future__ import annotations
+
 import json
+from collections import Counter
 
 import bpy
 
 from .action_io import ActionError
 
-#: the scene's ID property holding the record
-RECORD = "mocapseg_markers"
+#: the scene's ID property holding the marker records
+RECORDS = "mocapseg_marker_records"
+#: the record of earlier versions (a JSON string naming armature and action), converted when first written
+LEGACY_RECORD = "mocapseg_markers"
 #: bytes a marker name may hold (every version), and an ID name such as an action's (255 from Blender 5.0)
 MARKER_NAME_LIMIT = 63
 ID_NAME_LIMIT = 255 if bpy.app.version >= (5, 0, 0) else 63
 
-Entry = tuple[str, int, str, str]  # name, frame, armature, action
+Take = tuple[bpy.types.Object | None, bpy.types.Action | None]
+Record = dict  # name, frame, armature, action
 
 
-def take_of(obj: bpy.types.Object) -> tuple[str, str]:
+def take_of(obj: bpy.types.Object | None) -> Take:
     """The (armature, action) a marker is made for."""
     action = obj.animation_data.action if obj is not None and obj.animation_data else None
-    return obj.name if obj is not None else "", action.name if action is not None else ""
+    return obj, action
 
 
-def load(scene: bpy.types.Scene) -> list[Entry]:
-    value = scene.get(RECORD)
-    if value is None:
-        return []
-    if isinstance(value, str):
-        return [(str(n), int(f), str(a), str(c)) for n, f, a, c in json.loads(value)]
-    return [(str(n), int(f), "", "") for n, f in value.items()]  # the record before takes had owners
+def describe(take: Take) -> str:
+    armature, action = take
+    return f"'{armature.name if armature else '(deleted)'}' ('{action.name if action else 'no action'}')"
 
 
-def save(scene: bpy.types.Scene, entries: list[Entry]) -> None:
-    if entries:
-        scene[RECORD] = json.dumps(entries)
-    elif RECORD in scene:
-        del scene[RECORD]
+def _owner(record: Record) -> Take:
+    return record.get("armature"), record.get("action")
+
+
+def load(scene: bpy.types.Scene) -> list[Record]:
+    """The records, with an earlier version's (owners by name) read as pointing at what holds those names."""
+    legacy = scene.get(LEGACY_RECORD)
+    if legacy is not None:
+        entries = json.loads(legacy) if isinstance(legacy, str) else [(n, f, "", "") for n, f in legacy.items()]
+        return [{"name": str(n), "frame": int(f), "armature": bpy.data.objects.get(a or ""),
+                 "action": bpy.data.actions.get(c or "")} for n, f, a, c in entries]  # fmt: skip
+    return [dict(r) for r in scene.get(RECORDS, [])]
+
+
+def save(scene: bpy.types.Scene, records: list[Record]) -> None:
+    if LEGACY_RECORD in scene:
+        del scene[LEGACY_RECORD]
+    if records:
+        scene[RECORDS] = [{k: v for k, v in r.items() if v is not None} for r in records]
+    elif RECORDS in scene:
+        del scene[RECORDS]
+
+
+def has_markers(scene: bpy.types.Scene) -> bool:
+    """Whether the add-on recorded any marker in ``scene`` (cheap: for polls)."""
+    return bool(scene.get(RECORDS)) or scene.get(LEGACY_RECORD) is not None
 
 
 def check_prefix(prefix: str, count: int) -> None:
@@ -56,61 +85,68 @@ def check_prefix(prefix: str, count: int) -> None:
         )
 
 
-def clear(scene: bpy.types.Scene, take: tuple[str, str] | None = None) -> int:
-    """Remove the markers made for ``take`` (every take's when None), if still as made; return how many."""
-    entries = load(scene)
-    doomed = [e for e in entries if take is None or (e[2], e[3]) == take]
-    remaining = [e for e in entries if e not in doomed]
-    wanted = {(n, f) for n, f, _, _ in doomed}
+def _mine(record: Record, take: Take | None) -> bool:
+    return take is None or _owner(record) == take
+
+
+def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
+    """Remove the markers made for ``take`` (every take's when None), those still as made; return how many.
+
+    As many markers of each name and frame go as were made for ``take``.
+    """
+    records = load(scene)
+    wanted = Counter((r["name"], r["frame"]) for r in records if _mine(r, take))
     removed = 0
     for marker in list(scene.timeline_markers):
-        if (marker.name, marker.frame) in wanted:
-            wanted.discard((marker.name, marker.frame))
+        key = (marker.name, marker.frame)
+        if wanted[key] > 0:
+            wanted[key] -= 1
             scene.timeline_markers.remove(marker)
             removed += 1
-    save(scene, remaining)
+    save(scene, [r for r in records if not _mine(r, take)])
     return removed
 
 
-def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: tuple[str, str]) -> list:
+def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take) -> list:
     """Replace ``take``'s markers with one per frame, named ``prefix`` + number."""
     check_prefix(prefix, len(frames))
     clear(scene, take)
-    entries = load(scene)
+    records = load(scene)
     made = []
     for i, frame in enumerate(frames, start=1):
         name = f"{prefix}{i:03d}"
         made.append(scene.timeline_markers.new(name, frame=int(frame)))
-        entries.append((name, int(frame), *take))
-    save(scene, entries)
+        records.append({"name": name, "frame": int(frame), "armature": take[0], "action": take[1]})
+    save(scene, records)
     return made
 
 
-def cuts(scene: bpy.types.Scene, take: tuple[str, str], prefix: str, first: int, last: int) -> list[int]:
+def cuts(scene: bpy.types.Scene, take: Take, prefix: str, first: int, last: int) -> list[int]:
     """The frames Split cuts ``take`` at: its own markers, and the user's prefixed ones strictly inside the range.
 
     Markers made for another take are not this take's cuts; when they are
     all there is in the range, the user is told whose they are.
     """
     check_prefix(prefix, 1)
-    entries = load(scene)
-    owners = {(n, f): (a, c) for n, f, a, c in entries}
-    mine, others = set(), set()
+    owners: dict[tuple[str, int], list[Take]] = {}
+    for r in load(scene):
+        owners.setdefault((r["name"], r["frame"]), []).append(_owner(r))
+    mine, others = set(), {}
     for marker in scene.timeline_markers:
         if not (first < marker.frame < last):
             continue
-        owner = owners.get((marker.name, marker.frame))
-        if owner == take:
+        made_for = owners.get((marker.name, marker.frame), [])
+        if take in made_for:
             mine.add(marker.frame)
-        elif owner in (None, ("", "")):
+        elif not any(a is not None or c is not None for a, c in made_for):
             if marker.name.startswith(prefix):  # the user's own, one of ours they moved, or an unowned old one
                 mine.add(marker.frame)
         else:
-            others.add(owner)
+            for owner in made_for:
+                others[describe(owner)] = owner
     if not mine and others:
-        names = ", ".join(f"'{a}' ('{c}')" for a, c in sorted(others))
         raise ActionError(
-            f"the {prefix} markers in this take's range were made for {names}, not for '{take[0]}' "
-            f"('{take[1]}'): run Detect on this armature first"
+            f"the {prefix} markers in this take's range were made for {', '.join(sorted(others))}, not for "
+            f"{describe(take)}: run Detect on this armature first"
         )
     return sorted(mine)

@@ -5,7 +5,7 @@ import time
 import bpy
 
 from .. import core
-from . import api, live
+from . import api, live, markers
 from .action_io import ActionError, all_fcurves, frame_range
 from .properties import (
     MARKER_PREFIX,
@@ -238,10 +238,9 @@ class MOCAPSEG_OT_split_action(
 
     def finish(self, context: bpy.types.Context, actions) -> set[str]:
         obj = context.active_object
-        if self._seg is not None:
-            live.remember(obj, self._seg, self._settings, self._reading, context.scene)
+        if self._seg is not None:  # shown, but not kept for the slider: it made no markers to re-cut
             live.show(context, obj, self._seg, len(actions))
-        elif context.window_manager.mocapseg_result.armature == obj.name:
+        elif context.window_manager.mocapseg_result.armature_uid == obj.session_uid:
             context.window_manager.mocapseg_result.actions = len(actions)
         note = " (the source's name shortened to fit Blender's name limit)" if actions.shortened else ""
         self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'{note}")
@@ -257,13 +256,14 @@ class MOCAPSEG_OT_clear_markers(bpy.types.Operator):
 
     @classmethod
     def poll(cls, context: bpy.types.Context) -> bool:
-        if not context.scene.get(api.MARKER_RECORD):
+        if not markers.has_markers(context.scene):
             cls.poll_message_set("There are no mocapseg markers in this scene")
             return False
         return True
 
     def execute(self, context: bpy.types.Context) -> set[str]:
         removed = api.clear_markers(context.scene)
+        live.forget()
         self.report({"INFO"}, f"Removed {removed} markers")
         return {"FINISHED"}
 

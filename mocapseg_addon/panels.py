@@ -2,11 +2,15 @@
 
 from __future__ import annotations
 
+import textwrap
+
 import bpy
 
 DETECTION = ("method", "merge_angle", "min_length", "cutoff_hz", "filter_order", "variance", "representation")
 READING = ("bones", "include_root_location", "fps")
 OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
+#: characters per line of the panel's note
+NOTE_WIDTH = 44
 #: primitives listed in the panel (the markers show them all)
 LISTED = 200
 
@@ -34,6 +38,10 @@ class MocapsegPanel:
         col.operator("mocapseg.split_action", icon="ACTION")
         col.operator("mocapseg.clear_markers", icon="X")
         result = context.window_manager.mocapseg_result
+        if result.note:  # why the granularity slider changed nothing, wrapped to the sidebar's width
+            col = layout.column(align=True)
+            for i, line in enumerate(textwrap.wrap(result.note, NOTE_WIDTH)):
+                col.label(text=line, icon="ERROR" if i == 0 else "BLANK1")
         if result.armature:
             box = layout.box()
             box.label(text=f"{result.armature}: {result.action}", icon="INFO")

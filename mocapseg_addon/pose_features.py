@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+import zlib
 from collections.abc import Generator
 from dataclasses import dataclass
 
@@ -10,7 +11,7 @@ import bpy
 import numpy as np
 
 from ..core import features as core_features
-from .action_io import ActionError, assigned_fcurves, sample
+from .action_io import ActionError, Keys, assigned_fcurves, sample
 from .steps import drain
 
 #: the property each rotation mode keys, and how many channels it has
@@ -73,6 +74,14 @@ def rotation_range(fcurves: list[bpy.types.FCurve], action: str) -> tuple[int, i
     return first, last
 
 
+def rotation_span(obj: bpy.types.Object) -> tuple[int, int]:
+    """The frames ``obj``'s bone rotation curves span (:func:`rotation_range`), or why there are none."""
+    curves = rotation_curves(obj)
+    if not curves:
+        raise ActionError(no_rotation_curves(obj))
+    return rotation_range(curves, obj.animation_data.action.name)
+
+
 def rotation_curves(obj: bpy.types.Object) -> list[bpy.types.FCurve]:
     """Every bone's rotation curves, each in its bone's own rotation mode."""
     curves = _bone_curves(assigned_fcurves(obj))
@@ -114,14 +123,18 @@ def read(
                             include_root_location=include_root_location))  # fmt: skip
 
 
-def read_steps(
-    obj: bpy.types.Object,
-    *,
-    bones: str = "ALL",
-    representation: str = "quaternion",
-    include_root_location: bool = False,
-) -> Generator[tuple[int, int], None, Take]:
-    """:func:`read` one bone per step: yields ``(bones read, bones to read)``, returns the :class:`Take`."""
+@dataclass(frozen=True)
+class _Plan:
+    """What :func:`read_steps` reads: the bones (each with its mode, property, channel count and curves by
+    index), the frames, and the root's location curves when asked for."""
+
+    action: bpy.types.Action
+    used: list[tuple[bpy.types.PoseBone, str, str, int, dict[int, bpy.types.FCurve]]]
+    frames: np.ndarray
+    root: tuple[bpy.types.PoseBone, dict[int, bpy.types.FCurve]] | None
+
+
+def _plan(obj: bpy.types.Object, bones: str, include_root_location: bool) -> _Plan:
     if obj is None or obj.type != "ARMATURE":
         raise ActionError(
             "select an armature: the active object is " + ("nothing" if obj is None else f"a {obj.type.lower()}")
@@ -133,7 +146,7 @@ def read_steps(
         pose_bones = [pb for pb in pose_bones if is_selected(pb)]
         if not pose_bones:
             raise ActionError("no bones selected: select pose bones or read all bones")
-    used = []  # (bone, rotation mode, property, channel count, its curves by index)
+    used = []
     for pb in pose_bones:
         mode = pb.rotation_mode
         if mode not in ROTATION_PATHS:
@@ -142,9 +155,40 @@ def read_steps(
         if curves.get((pb.name, path)):
             used.append((pb, mode, path, count, curves[(pb.name, path)]))
     if not used:
-        raise ActionError(f"action '{action.name}' has no rotation curves for the chosen bones")
+        raise ActionError(no_rotation_curves(obj))
     first, last = rotation_range([fc for *_, channels in used for fc in channels.values()], action.name)
-    frames = np.arange(first, last + 1)
+    root = None
+    if include_root_location:
+        pb = next((pb for pb in obj.pose.bones if pb.parent is None), None)
+        if pb is not None and curves.get((pb.name, "location")):
+            root = pb, curves[(pb.name, "location")]
+    return _Plan(action, used, np.arange(first, last + 1), root)
+
+
+def no_rotation_curves(obj: bpy.types.Object) -> str:
+    """Why ``obj``'s action gives no rotation curves: none for its bones, or it plays another object's slot."""
+    action = obj.animation_data.action
+    slot = obj.animation_data.action_slot if hasattr(obj.animation_data, "action_slot") else None
+    others = [u.name for u in slot.users() if u != obj] if slot is not None and hasattr(slot, "users") else []
+    if others:
+        return (f"'{obj.name}' plays slot '{slot.name_display}' of action '{action.name}', which is also "
+                f"{', '.join(repr(n) for n in others)}'s and animates none of its bones' rotations: "
+                "choose this armature's own slot (Action Slot in the Dope Sheet's Action editor)")  # fmt: skip
+    if slot is not None:
+        return f"action '{action.name}' (slot '{slot.name_display}') has no rotation curves for the chosen bones"
+    return f"action '{action.name}' has no rotation curves for the chosen bones"
+
+
+def read_steps(
+    obj: bpy.types.Object,
+    *,
+    bones: str = "ALL",
+    representation: str = "quaternion",
+    include_root_location: bool = False,
+) -> Generator[tuple[int, int], None, Take]:
+    """:func:`read` one bone per step: yields ``(bones read, bones to read)``, returns the :class:`Take`."""
+    plan = _plan(obj, bones, include_root_location)
+    action, used, frames = plan.action, plan.used, plan.frames
     columns, names = [], []
     for done, (pb, mode, path, count, channels) in enumerate(used):
         yield done, len(used)
@@ -156,14 +200,61 @@ def read_steps(
         except ValueError as exc:
             raise ActionError(f"bone '{pb.name}': {exc}") from None
         names.append(pb.name)
-    if not columns:
-        raise ActionError(f"action '{action.name}' has no rotation curves for the chosen bones")
-    if include_root_location:
-        root = next((pb for pb in obj.pose.bones if pb.parent is None), None)
-        channels = curves.get((root.name, "location")) if root else None
-        if channels:
-            loc = _columns(channels, frames, root.location, 3)
-            if not np.all(np.isfinite(loc)):
-                raise ActionError(f"bone '{root.name}' has NaN or infinite location keys")
-            columns.append(loc)
-    return Take(np.hstack(columns), first, tuple(names))
+    if plan.root is not None:
+        root, channels = plan.root
+        loc = _columns(channels, frames, root.location, 3)
+        if not np.all(np.isfinite(loc)):
+            raise ActionError(f"bone '{root.name}' has NaN or infinite location keys")
+        columns.append(loc)
+    return Take(np.hstack(columns), int(frames[0]), tuple(names))
+
+
+class _Checksum:
+    """CRC-32 over everything fed to it: a detection going stale is no adversary, and CRC is several times
+    faster than a cryptographic hash over megabytes of keys."""
+
+    def __init__(self) -> None:
+        self.value = 0
+
+    def update(self, data: bytes) -> None:
+        self.value = zlib.crc32(data, self.value)
+
+
+def _digest_curve(h: _Checksum, fc: bpy.types.FCurve, frames: np.ndarray) -> None:
+    """What :func:`.action_io.sample` reads of ``fc``: the key coordinates, and where it evaluates the curve
+    (sparse keys, sub-frame times, modifiers) every key attribute and the modifiers' settings too."""
+    keys = fc.keyframe_points
+    co = np.empty(2 * len(keys), dtype=np.float32)
+    keys.foreach_get("co", co)
+    h.update(f"{fc.data_path}[{fc.array_index}] {len(keys)} {fc.extrapolation}".encode())
+    h.update(co.tobytes())
+    if len(keys) == len(frames) and not fc.modifiers and np.array_equal(co[0::2], frames):
+        return
+    for value in Keys.read(fc, handles=True).values.values():
+        h.update(value.tobytes())
+    for mod in fc.modifiers:
+        for prop in mod.bl_rna.properties:
+            if prop.type in {"BOOLEAN", "INT", "FLOAT", "STRING", "ENUM"} and prop.identifier != "rna_type":
+                value = getattr(mod, prop.identifier)
+                h.update(repr(tuple(value) if getattr(prop, "is_array", False) else value).encode())
+
+
+def fingerprint(obj: bpy.types.Object, *, bones: str = "ALL", include_root_location: bool = False) -> int:
+    """A digest of everything :func:`read_steps` would read: which bones (and so the bone selection), their
+    modes, their curves' keys and the current values standing in for missing channels.
+
+    A cached detection describes the take only while this is unchanged.  It
+    copies the keys out (``foreach_get``: most of its cost, about 20 ms on a
+    6,250-frame, 96-curve take), never samples a curve.
+    """
+    plan = _plan(obj, bones, include_root_location)
+    h = _Checksum()
+    h.update(f"{plan.action.session_uid} {plan.frames[0]} {plan.frames[-1]}".encode())
+    parts = [(pb.name, mode, getattr(pb, path), count, channels) for pb, mode, path, count, channels in plan.used]
+    if plan.root is not None:
+        parts.append((plan.root[0].name, "location", plan.root[0].location, 3, plan.root[1]))
+    for name, mode, current, count, channels in parts:
+        h.update(f"{name}\0{mode}\0{[current[i] for i in range(count) if i not in channels]}".encode())
+        for i in sorted(channels):
+            _digest_curve(h, channels[i], plan.frames)
+    return h.value

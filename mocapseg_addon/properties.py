@@ -138,6 +138,9 @@ class MocapsegPrimitive(bpy.types.PropertyGroup):
 class MocapsegResult(bpy.types.PropertyGroup):
     """What the last Detect or Split found: transient UI state on the window manager, never saved."""
 
+    armature_uid: bpy.props.IntProperty(name="Armature Session ID")
+    #: why the granularity slider did not re-cut, or what went wrong when it tried ("" when it did)
+    note: bpy.props.StringProperty(name="Note")
     armature: bpy.props.StringProperty(name="Armature")
     action: bpy.props.StringProperty(name="Action")
     method: bpy.props.StringProperty(name="Method")

@@ -18,8 +18,11 @@ from . import action_io
 from .action_io import ActionError
 from .markers import ID_NAME_LIMIT as NAME_LIMIT
 
-#: ID property on each primitive action: the name of the action it was cut from
+#: ID property on each primitive action: the name of the action it was cut from, when it was cut (for people
+#: and scripts reading the file; the identity is the pointer ``Action.mocapseg_source_action``)
 SOURCE_KEY = "mocapseg_source"
+#: ID property on each primitive action pointing at the action it was cut from: survives renames and saving
+SOURCE_POINTER = "mocapseg_source_action"
 #: bytes an NLA track's name may hold
 TRACK_NAME_LIMIT = 63
 
@@ -62,10 +65,16 @@ class Primitives(list):
     shortened: bool = False
 
 
-def _earlier(obj: bpy.types.Object, source: bpy.types.Action, track_name: str) -> tuple[list, list]:
-    """The primitives an earlier split made from ``source``, and their NLA track(s)."""
-    actions = [a for a in bpy.data.actions if a.get(SOURCE_KEY) == source.name and a != source]
-    tracks = [t for t in obj.animation_data.nla_tracks if t.name == track_name]
+def made_from(source: bpy.types.Action) -> list[bpy.types.Action]:
+    """The primitives split from ``source`` (by identity: whatever either is called now)."""
+    return [a for a in bpy.data.actions if a.get(SOURCE_POINTER) == source and a != source]
+
+
+def _earlier(obj: bpy.types.Object, source: bpy.types.Action) -> tuple[list, list]:
+    """The primitives an earlier split made from ``source``, and this armature's NLA tracks that hold only them."""
+    actions = made_from(source)
+    tracks = [t for t in obj.animation_data.nla_tracks
+              if len(t.strips) and all(s.action is not None and s.action in actions for s in t.strips)]  # fmt: skip
     return actions, tracks
 
 
@@ -105,7 +114,7 @@ def steps(
     values = [action_io.cut_values(fc, edges) if not all(on for *_, on in span) else [0.0] * len(edges)
               for fc, span in zip(curves, spans)]  # fmt: skip
     track_name = _fit(source.name, TRACK_NAME_LIMIT - len(" primitives")) + " primitives"
-    old_actions, old_tracks = _earlier(obj, source, track_name)
+    old_actions, old_tracks = _earlier(obj, source)
     old_names = [a.name for a in old_actions]
     for i, action in enumerate(old_actions):  # out of the way of the new names until this split is done
         action.name = f"mocapseg-replaced-{i}"
@@ -126,6 +135,7 @@ def steps(
             action.name = name
             action.use_fake_user = True
             action[SOURCE_KEY] = source.name
+            action[SOURCE_POINTER] = source
             shift = 1 - a if start_at_one else 0
             for fc, k, v, added, span in zip(action_io.all_fcurves(action), keys, values, as_added, spans):
                 if len(k):

@@ -7,6 +7,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import subprocess
 import sys
 from pathlib import Path
@@ -187,9 +188,75 @@ def test_a_crashed_or_stuck_worker_costs_only_its_take(tmp_path) -> None:
     assert proc.returncode == 1 and "timed out after 0.5 s" in rows(tmp_path / "slow")["01_01"]["error"]
 
 
+def test_timeout_counts_the_takes_own_work_not_blenders_start_up(tmp_path) -> None:
+    """13_32 takes well under a second of work; starting Blender and mocapseg takes more than that."""
+    proc = run_module("--out", str(tmp_path / "out"), "--jobs", "1", "--timeout", "3", str(DATA / "13_32.bvh"))
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    assert rows(tmp_path / "out")["13_32"]["status"] == "ok"
+
+
+def partials(folder: Path) -> list[Path]:
+    return [p for p in folder.rglob("*") if ".partial-" in p.name]
+
+
+@pytest.mark.parametrize(("sig", "code", "group"), [(signal.SIGINT, 130, True), (signal.SIGINT, 130, False),
+                                                    (signal.SIGTERM, 143, False)])  # fmt: skip
+def test_a_signal_stops_the_run_with_a_summary_of_what_was_done(tmp_path, sig, code: int, group: bool) -> None:
+    """Ctrl-C in a terminal signals the whole process group; ``kill`` signals the parent alone."""
+    src = tmp_path / "in"
+    src.mkdir()
+    for i in range(8):
+        shutil.copy(DATA / "13_32.bvh", src / f"take{i}.bvh")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / ".take7.partial-4242.blend@").write_bytes(b"BLENDER")  # what a killed run leaves
+    (out / ".summary.csv.partial-4242").write_text("take\n")
+    proc = subprocess.Popen([sys.executable, "-m", "mocapseg_batch", "--out", str(out), "--jobs", "1", str(src)],
+                            cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            start_new_session=True)  # fmt: skip
+    first = proc.stdout.readline()
+    while not first.startswith("[1/8]"):
+        first = proc.stdout.readline()
+        assert first, proc.stderr.read()
+    (os.killpg if group else os.kill)(proc.pid, sig)
+    stdout, stderr = proc.communicate(timeout=120)
+    assert proc.returncode == code, stdout + stderr
+    assert "Traceback" not in stderr and "KeyboardInterrupt" not in stderr, stderr
+    assert f"stopped by {signal.Signals(sig).name}" in stdout
+    table = rows(out)
+    done = [k for k, r in table.items() if r["status"] == "ok"]
+    assert 1 <= len(done) < 8 and all((out / f"{k}.json").exists() and (out / f"{k}.blend").exists() for k in done)
+    assert {r["status"] for r in table.values()} <= {"ok", "interrupted"}
+    assert not partials(out), partials(out)
+    # the next run finishes the rest and skips what was done
+    again = run_module("--out", str(out), "--jobs", "1", str(src))
+    assert again.returncode == 0 and again.stdout.count(": skipped") == len(done), again.stdout
+    assert {r["status"] for r in rows(out).values()} <= {"ok", "skipped"} and len(rows(out)) == 8
+
+
+def test_jobs_are_at_most_one_per_core(tmp_path) -> None:
+    proc = run_module("--out", str(tmp_path / "out"), "--jobs", "1000", str(DATA / "13_32.bvh"))
+    assert proc.returncode == 0
+    assert f"--jobs 1000 on {os.cpu_count()} cores: running {os.cpu_count()} workers" in proc.stdout
+
+
+def test_the_module_runs_from_any_folder_and_says_when_mocapseg_is_missing(tmp_path) -> None:
+    proc = subprocess.run([sys.executable, "-m", "mocapseg_batch", "--out", "o", str(DATA / "13_32.bvh")],
+                          cwd=tmp_path, capture_output=True, text=True)  # fmt: skip
+    assert proc.returncode == 0 and (tmp_path / "o" / "13_32.blend").exists(), proc.stderr[-2000:]
+    missing = "import sys, runpy; sys.modules['mocapseg'] = None; sys.argv = ['mocapseg_batch', 'x.bvh']; "
+    missing += f"runpy.run_path({str(SCRIPT)!r}, run_name='__main__')"
+    proc = subprocess.run([sys.executable, "-c", missing], cwd=tmp_path, capture_output=True, text=True)
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert "mocapseg is not installed" in proc.stderr
+
+
 @pytest.mark.parametrize(
     ("extra", "message"),
     [
+        (["--jobs", "0"], "--jobs 0: at least one worker"),
+        (["--worker-takes", "-1"], "--worker-takes -1: 0 (never restart a worker) or a positive count"),
+        (["--timeout", "0"], "--timeout 0: a positive number of seconds"),
         (["--nla"], "--nla lays out the primitives of --split"),
         (["--export", "gltf"], "--export writes one clip per primitive action: add --split"),
         (["--bones", "SELECTED"], "a batch has no bone selection"),

@@ -450,7 +450,7 @@ def test_prefixes_that_cannot_make_names_are_refused_before_anything_changes(ext
         bpy.ops.mocapseg.detect_boundaries(marker_prefix=prefix)
     with pytest.raises(RuntimeError, match="marker prefix"):
         bpy.ops.mocapseg.split_action(marker_prefix=prefix)
-    assert markers(fresh) == before and not fresh.get("mocapseg_markers")
+    assert markers(fresh) == before and not ext.mocapseg_addon.markers.has_markers(fresh)
 
 
 def test_long_names_are_shortened_so_the_index_survives_and_a_second_split_replaces_the_first(ext, fresh) -> None:
@@ -593,14 +593,14 @@ def test_detect_in_steps_reports_each_bone_and_a_cancel_changes_nothing(ext, fre
     fresh.timeline_markers.new("my cue", frame=5)
     bpy.ops.mocapseg.detect_boundaries()
     before = markers(fresh)
-    record = fresh.get(api.MARKER_RECORD)
+    record = ext.mocapseg_addon.markers.load(fresh)
     steps = list(api.segment_steps(obj, method="hcc"))
     bones = len({fc.data_path for fc in fcurves(obj) if "rotation" in fc.data_path})
     assert steps == [(i, bones + 1) for i in range(bones + 1)]  # one step per bone read, one to segment
     run = api.segment_steps(obj, method="hcc")
     [next(run) for _ in range(3)]
     run.close()  # what Esc does in the panel
-    assert markers(fresh) == before and fresh.get(api.MARKER_RECORD) == record
+    assert markers(fresh) == before and ext.mocapseg_addon.markers.load(fresh) == record
 
 
 def test_the_panel_button_path_runs_without_a_window_too(fresh) -> None:

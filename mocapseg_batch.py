@@ -268,12 +268,21 @@ def every_output(take: Take, out: Path) -> list[Path]:
     return [base.with_suffix(s) for s in (".json", ".blend", ".png", ".gltf", ".bin", ".fbx")]
 
 
+PARTIAL = ".*.partial-*"  # what atomic writes leave when killed: ``.<name>.partial-<pid><suffix>`` (and ``...blend@``)
+
+
 def remove_partials(take: Take, out: Path) -> None:
-    """Every temporary file a worker writes for ``take`` (``.<name>.partial-<pid><suffix>``, and Blender's own
-    ``...blend@``), left by a take that was stopped or a run that was killed."""
+    """Every temporary file a worker wrote for ``take``, which was stopped before it finished."""
     base = out / take.name
     for path in base.parent.glob(f".{glob.escape(base.name)}.partial-*"):
         path.unlink(missing_ok=True)
+
+
+def sweep_partials(out: Path) -> None:
+    """Every temporary file under ``out``, left by a run that was killed: one walk, not one search per take."""
+    for folder, _, _ in os.walk(out):
+        for path in Path(folder).glob(PARTIAL):
+            path.unlink(missing_ok=True)
 
 
 MAGIC = {".blend": (b"BLENDER", b"\x28\xb5\x2f\xfd", b"\x1f\x8b"), ".png": (b"\x89PNG",), ".fbx": (b"Kaydara FBX",)}
@@ -472,8 +481,6 @@ def write_summary(out: Path, rows: dict[str, dict]) -> None:
     writer = csv.DictWriter(buffer, fieldnames=CSV_FIELDS, extrasaction="ignore", lineterminator="\n")
     writer.writeheader()
     writer.writerows(merged[k] for k in sorted(merged))
-    for stale in out.glob(f".{SUMMARY_CSV}.partial-*"):  # a killed run's
-        stale.unlink(missing_ok=True)
     atomic_write(out / SUMMARY_CSV, buffer.getvalue())
 
 
@@ -497,6 +504,7 @@ def run(args: argparse.Namespace, mocapseg) -> int:
     if not takes:
         print("mocapseg_batch: error: no BVH files found in " + ", ".join(map(str, args.inputs)), file=sys.stderr)
         return USAGE
+    sweep_partials(out)
     rows: dict[str, dict] = {}
     lock = threading.Lock()
     start = time.perf_counter()
@@ -527,7 +535,6 @@ def run(args: argparse.Namespace, mocapseg) -> int:
             failed(take, _explain(exc))
             continue
         paths = outputs_of(take, out, args)
-        remove_partials(take, out)
         for path in set(every_output(take, out)) - files_of(paths):
             path.unlink(missing_ok=True)  # outputs this run no longer asks for
         if not args.force and up_to_date(take, paths, options, version):

@@ -67,6 +67,20 @@ def frame_range(action: bpy.types.Action) -> tuple[int, int]:
     return round(start), round(end)
 
 
+def key_coordinates(fcurve: bpy.types.FCurve) -> np.ndarray:
+    """Every key's (frame, value) as float32 (keys x 2): Blender's own type, which ``foreach_get`` copies
+    in one go (any other is converted value by value, about 7x slower); widening afterwards is exact."""
+    co = np.empty(2 * len(fcurve.keyframe_points), dtype=np.float32)
+    fcurve.keyframe_points.foreach_get("co", co)
+    return co.reshape(-1, 2)
+
+
+def keys_are_samples(fcurve: bpy.types.FCurve, co: np.ndarray, frames: np.ndarray) -> bool:
+    """Whether the keys ``co`` are ``fcurve``'s values at ``frames`` as they stand: one key on each frame, no
+    modifier.  :func:`sample` reads such a curve's keys, and evaluates any other."""
+    return len(co) == len(frames) > 0 and not fcurve.modifiers and np.array_equal(co[:, 0], frames)
+
+
 def sample(fcurve: bpy.types.FCurve, frames: np.ndarray) -> np.ndarray:
     """``fcurve`` evaluated at every frame in ``frames`` (consecutive integers).
 
@@ -75,15 +89,10 @@ def sample(fcurve: bpy.types.FCurve, frames: np.ndarray) -> np.ndarray:
     faster than ``evaluate`` per frame.  Sparse keys, sub-frame key times and
     F-curve modifiers take the exact path.
     """
-    keys = fcurve.keyframe_points
-    if len(keys) == len(frames) and not fcurve.modifiers and len(frames):
-        # Blender stores key coordinates as float32: a float32 buffer is copied in one go, any other
-        # is converted value by value (about 7x slower); widening afterwards is exact
-        co = np.empty(2 * len(keys), dtype=np.float32)
-        keys.foreach_get("co", co)
-        co = co.reshape(-1, 2).astype(np.float64)
-        if np.array_equal(co[:, 0], frames):
-            return co[:, 1].copy()
+    if len(fcurve.keyframe_points) == len(frames) and not fcurve.modifiers:  # the keys may be the samples
+        co = key_coordinates(fcurve)
+        if keys_are_samples(fcurve, co, frames):
+            return co[:, 1].astype(np.float64)
     evaluate = fcurve.evaluate
     return np.fromiter((evaluate(f) for f in frames.tolist()), dtype=np.float64, count=len(frames))
 

@@ -29,7 +29,7 @@ __all__ = [
     "split_steps", "write_markers",
 ]
 
-#: the scene's collection recording every marker this add-on made, and for which take (armature and action)
+#: the scene's ID property listing every marker this add-on made, with pointers to its take's armature and action
 MARKER_RECORDS = markers.RECORDS
 
 

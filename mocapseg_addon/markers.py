@@ -89,12 +89,9 @@ def _mine(record: Record, take: Take | None) -> bool:
     return take is None or _owner(record) == take
 
 
-def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
-    """Remove the markers made for ``take`` (every take's when None), those still as made; return how many.
-
-    As many markers of each name and frame go as were made for ``take``.
-    """
-    records = load(scene)
+def _without(scene: bpy.types.Scene, records: list[Record], take: Take | None) -> tuple[list[Record], int]:
+    """``records`` but ``take``'s (every take's when None), whose markers still as made are removed from the
+    scene: as many of each name and frame as were made for it.  Returns the records left and how many went."""
     wanted = Counter((r["name"], r["frame"]) for r in records if _mine(r, take))
     removed = 0
     for marker in list(scene.timeline_markers):
@@ -103,15 +100,20 @@ def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
             wanted[key] -= 1
             scene.timeline_markers.remove(marker)
             removed += 1
-    save(scene, [r for r in records if not _mine(r, take)])
+    return [r for r in records if not _mine(r, take)], removed
+
+
+def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
+    """Remove the markers made for ``take`` (every take's when None), those still as made; return how many."""
+    records, removed = _without(scene, load(scene), take)
+    save(scene, records)
     return removed
 
 
 def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take) -> list:
     """Replace ``take``'s markers with one per frame, named ``prefix`` + number."""
     check_prefix(prefix, len(frames))
-    clear(scene, take)
-    records = load(scene)
+    records, _ = _without(scene, load(scene), take)
     made = []
     for i, frame in enumerate(frames, start=1):
         name = f"{prefix}{i:03d}"

@@ -11,7 +11,7 @@ import bpy
 import numpy as np
 
 from ..core import features as core_features
-from .action_io import ActionError, Keys, assigned_fcurves, sample
+from .action_io import ActionError, Keys, assigned_fcurves, key_coordinates, keys_are_samples, sample
 from .steps import drain
 
 #: the property each rotation mode keys, and how many channels it has
@@ -223,12 +223,10 @@ class _Checksum:
 def _digest_curve(h: _Checksum, fc: bpy.types.FCurve, frames: np.ndarray) -> None:
     """What :func:`.action_io.sample` reads of ``fc``: the key coordinates, and where it evaluates the curve
     (sparse keys, sub-frame times, modifiers) every key attribute and the modifiers' settings too."""
-    keys = fc.keyframe_points
-    co = np.empty(2 * len(keys), dtype=np.float32)
-    keys.foreach_get("co", co)
-    h.update(f"{fc.data_path}[{fc.array_index}] {len(keys)} {fc.extrapolation}".encode())
+    co = key_coordinates(fc)
+    h.update(f"{fc.data_path}[{fc.array_index}] {len(co)} {fc.extrapolation}".encode())
     h.update(co.tobytes())
-    if len(keys) == len(frames) and not fc.modifiers and np.array_equal(co[0::2], frames):
+    if keys_are_samples(fc, co, frames):
         return
     for value in Keys.read(fc, handles=True).values.values():
         h.update(value.tobytes())

@@ -19,7 +19,7 @@ from .action_io import ActionError
 from .markers import ID_NAME_LIMIT as NAME_LIMIT
 
 #: ID property on each primitive action: the name of the action it was cut from, when it was cut (for people
-#: and scripts reading the file; the identity is the pointer ``Action.mocapseg_source_action``)
+#: and scripts reading the file; the identity is the pointer :data:`SOURCE_POINTER`)
 SOURCE_KEY = "mocapseg_source"
 #: ID property on each primitive action pointing at the action it was cut from: survives renames and saving
 SOURCE_POINTER = "mocapseg_source_action"

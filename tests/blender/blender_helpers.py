@@ -30,10 +30,17 @@ def fcurves(obj: bpy.types.Object):
     return []
 
 
-def key_snapshot(obj: bpy.types.Object) -> dict[tuple[str, int], np.ndarray]:
-    """Every key's co and handles, exactly, for bit-for-bit comparisons."""
+def action_fcurves(action: bpy.types.Action) -> list:
+    """Every F-curve of ``action``, of every slot (an action no object plays, such as a primitive)."""
+    if bpy.app.version < (4, 4, 0):
+        return list(action.fcurves)
+    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
+
+
+def curve_keys(curves) -> dict[tuple[str, int], np.ndarray]:
+    """Every key's co and handles of ``curves``, exactly, for bit-for-bit comparisons."""
     out = {}
-    for fc in fcurves(obj):
+    for fc in curves:
         kp = fc.keyframe_points
         arrays = []
         for attr in ("co", "handle_left", "handle_right"):
@@ -42,6 +49,27 @@ def key_snapshot(obj: bpy.types.Object) -> dict[tuple[str, int], np.ndarray]:
             arrays.append(a)
         out[(fc.data_path, fc.array_index)] = np.concatenate(arrays)
     return out
+
+
+def key_snapshot(obj: bpy.types.Object) -> dict[tuple[str, int], np.ndarray]:
+    """Every key of the curves animating ``obj`` (see :func:`curve_keys`)."""
+    return curve_keys(fcurves(obj))
+
+
+def shift_keys(curves, offset: float) -> None:
+    """Move every key of ``curves``, with its handles, by ``offset`` frames, as a script would."""
+    for fc in curves:
+        for attr in ("co", "handle_left", "handle_right"):
+            a = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
+            fc.keyframe_points.foreach_get(attr, a)
+            a[0::2] += offset
+            fc.keyframe_points.foreach_set(attr, a)
+        fc.update()
+
+
+def select_owner(pb: bpy.types.PoseBone):
+    """What holds a pose bone's ``select``: the pose bone from Blender 5.0, its armature bone before."""
+    return pb if hasattr(pb, "select") else pb.bone
 
 
 def markers(scene: bpy.types.Scene) -> list[tuple[str, int]]:

@@ -12,7 +12,7 @@ import mathutils
 import numpy as np
 import pytest
 
-from blender_helpers import fcurves, import_bvh, key_snapshot, markers
+from blender_helpers import fcurves, import_bvh, key_snapshot, markers, select_owner
 from conftest import ROOT, USER_RESOURCES
 
 PATHS = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
@@ -320,15 +320,14 @@ def test_nan_keys(fresh) -> None:
 
 def test_selected_bones_only_needs_a_selection(fresh) -> None:
     obj = import_bvh("12_01.bvh")
-    owner = (lambda pb: pb) if hasattr(obj.pose.bones[0], "select") else (lambda pb: pb.bone)  # 5.0 moved it
     for pb in obj.pose.bones:
-        owner(pb).select = False
+        select_owner(pb).select = False
     with pytest.raises(RuntimeError, match="no bones selected"):
         bpy.ops.mocapseg.detect_boundaries(bones="SELECTED")
     assert not fresh.timeline_markers
     legs = [pb for pb in obj.pose.bones if "Leg" in pb.name or "Foot" in pb.name]
     for pb in legs:
-        owner(pb).select = True
+        select_owner(pb).select = True
     bpy.ops.mocapseg.detect_boundaries(bones="SELECTED")
     assert fresh.timeline_markers  # the legs alone still walk
 

@@ -4,10 +4,9 @@ never touch another take, and the granularity slider re-cuts only a Detect that 
 from __future__ import annotations
 
 import bpy
-import numpy as np
 import pytest
 
-from blender_helpers import fcurves, import_bvh, markers
+from blender_helpers import fcurves, import_bvh, markers, select_owner, shift_keys
 
 SLOTTED = bpy.app.version >= (4, 4, 0)
 
@@ -73,26 +72,21 @@ def test_the_slider_leaves_the_markers_of_a_changed_take_and_says_why(ext, fresh
     settings = fresh.mocapseg
     settings.bones = "SELECTED"
     for pb in obj.pose.bones:
-        (pb if hasattr(pb, "select") else pb.bone).select = pb.name.startswith("Left")
+        select_owner(pb).select = pb.name.startswith("Left")
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     settings.merge_angle = 90.0
     recut = markers(fresh)
     assert note() == ""
     for pb in obj.pose.bones:  # a new selection: the detection was made from other bones
-        (pb if hasattr(pb, "select") else pb.bone).select = pb.name.startswith("Right")
+        select_owner(pb).select = pb.name.startswith("Right")
     settings.merge_angle = 30.0
     assert markers(fresh) == recut and "keys or bones" in note()
     for pb in obj.pose.bones:  # the selection it was made from: the slider works again
-        (pb if hasattr(pb, "select") else pb.bone).select = pb.name.startswith("Left")
+        select_owner(pb).select = pb.name.startswith("Left")
     settings.merge_angle = 30.0
     assert markers(fresh) != recut and note() == ""
     recut = markers(fresh)
-    for fc in fcurves(obj):  # every key moved by 500 frames
-        co = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
-        fc.keyframe_points.foreach_get("co", co)
-        co[0::2] += 500
-        fc.keyframe_points.foreach_set("co", co)
-        fc.update()
+    shift_keys(fcurves(obj), 500)  # every key moved by 500 frames
     settings.merge_angle = 90.0
     assert markers(fresh) == recut and "keys or bones" in note()
 

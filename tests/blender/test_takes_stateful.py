@@ -28,12 +28,11 @@ from collections import Counter
 from dataclasses import dataclass, field
 
 import bpy
-import numpy as np
 from hypothesis import HealthCheck, settings
 from hypothesis import strategies as st
 from hypothesis.stateful import RuleBasedStateMachine, invariant, precondition, rule, run_state_machine_as_test
 
-from blender_helpers import import_bvh
+from blender_helpers import action_fcurves, curve_keys, import_bvh, select_owner, shift_keys
 
 FILES = ("13_32.bvh", "13_32.bvh", "12_01.bvh")
 NAMES = ("take", "take_sessionA", "13_32", "12_01", "Armature")
@@ -44,24 +43,9 @@ DETECTION = ("method", "cutoff_hz", "filter_order", "variance", "representation"
              "include_root_location", "fps")  # fmt: skip
 
 
-def curves_of(action: bpy.types.Action) -> list:
-    if bpy.app.version < (4, 4, 0):
-        return list(action.fcurves)
-    return [fc for layer in action.layers for strip in layer.strips for bag in strip.channelbags for fc in bag.fcurves]
-
-
 def keys_of(action: bpy.types.Action) -> dict[tuple[str, int], bytes]:
-    """Every key's coordinates and handles, as bytes: bit-for-bit comparisons."""
-    out = {}
-    for fc in curves_of(action):
-        kp = fc.keyframe_points
-        values = []
-        for attr in ("co", "handle_left", "handle_right"):
-            a = np.empty(2 * len(kp), dtype=np.float32)
-            kp.foreach_get(attr, a)
-            values.append(a.tobytes())
-        out[(fc.data_path, fc.array_index)] = b"".join(values)
-    return out
+    """Every key's coordinates and handles, as bytes: bit-for-bit comparisons of whole dicts."""
+    return {k: v.tobytes() for k, v in curve_keys(action_fcurves(action)).items()}
 
 
 def by_uid(uid: int) -> bpy.types.Action | None:
@@ -131,8 +115,7 @@ class Takes(RuleBasedStateMachine):
         panel = self.scene.mocapseg
         selection = ()
         if panel.bones == "SELECTED":
-            selection = tuple(pb.name for pb in take.obj.pose.bones
-                              if (pb.select if hasattr(pb, "select") else pb.bone.select))  # fmt: skip
+            selection = tuple(pb.name for pb in take.obj.pose.bones if select_owner(pb).select)
         rate = self.scene.render.fps / self.scene.render.fps_base
         return (*(getattr(panel, n) for n in DETECTION), rate, take.edits, selection)
 
@@ -235,20 +218,14 @@ class Takes(RuleBasedStateMachine):
     @rule(i=st.integers(0, 5), offset=st.sampled_from((-7, 30, 500)))
     def shift_keys(self, i: int, offset: int) -> None:
         take = self.takes[i % len(self.takes)]
-        for fc in curves_of(take.action):
-            for attr in ("co", "handle_left", "handle_right"):
-                a = np.empty(2 * len(fc.keyframe_points), dtype=np.float32)
-                fc.keyframe_points.foreach_get(attr, a)
-                a[0::2] += offset
-                fc.keyframe_points.foreach_set(attr, a)
-            fc.update()
+        shift_keys(action_fcurves(take.action), offset)
         self.edited(take)
 
-    @precondition(lambda self: all(len(curves_of(t.action)[0].keyframe_points) > 150 for t in self.takes))
+    @precondition(lambda self: all(len(action_fcurves(t.action)[0].keyframe_points) > 150 for t in self.takes))
     @rule(i=st.integers(0, 5))
     def delete_keys(self, i: int) -> None:
         take = self.takes[i % len(self.takes)]
-        for fc in curves_of(take.action):
+        for fc in action_fcurves(take.action):
             kp = fc.keyframe_points
             for _ in range(25):
                 kp.remove(kp[len(kp) - 1], fast=True)
@@ -266,11 +243,7 @@ class Takes(RuleBasedStateMachine):
     def select_bones(self, i: int, picks: list[int]) -> None:
         take = self.takes[i % len(self.takes)]
         for j, pb in enumerate(take.obj.pose.bones):
-            chosen = j in picks
-            if hasattr(pb, "select"):
-                pb.select = chosen
-            else:
-                pb.bone.select = chosen
+            select_owner(pb).select = j in picks
 
     @rule(bones=st.sampled_from(("ALL", "SELECTED")))
     def read_bones(self, bones: str) -> None:

@@ -570,7 +570,8 @@ def run(args: argparse.Namespace, mocapseg) -> int:
     bad = sum(r["status"] == "failed" for r in rows.values())
     seconds = time.perf_counter() - start
     if stop:
-        print(f"mocapseg_batch: stopped by {signal.Signals(stop.signal).name}: {len(rows) - bad} of {len(takes)} "
+        done = sum(r["status"] in ("ok", "skipped") for r in rows.values())  # an interrupted take is not done
+        print(f"mocapseg_batch: stopped by {signal.Signals(stop.signal).name}: {done} of {len(takes)} "
               f"takes done in {seconds:.1f} s; summary in {out / SUMMARY_CSV}", flush=True)  # fmt: skip
         return STOPPED[stop.signal]
     print(f"mocapseg_batch: {len(rows) - bad} of {len(rows)} takes done in {seconds:.1f} s; "

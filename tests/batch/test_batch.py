@@ -225,6 +225,7 @@ def test_a_signal_stops_the_run_with_a_summary_of_what_was_done(tmp_path, sig, c
     assert f"stopped by {signal.Signals(sig).name}" in stdout
     table = rows(out)
     done = [k for k, r in table.items() if r["status"] == "ok"]
+    assert f"stopped by {signal.Signals(sig).name}: {len(done)} of 8 takes done" in stdout
     assert 1 <= len(done) < 8 and all((out / f"{k}.json").exists() and (out / f"{k}.blend").exists() for k in done)
     assert {r["status"] for r in table.values()} <= {"ok", "interrupted"}
     assert not partials(out), partials(out)

@@ -66,7 +66,7 @@ MOVING_PERCENTILE = 90.0
 #: measured against its own peak
 SMALL = 0.5
 #: the body rests below this speed (feature units per second) whatever the take's own speeds: sensor noise
-#: in a take that mostly holds still is not motion.  Real takes rest at 0.23 or more (bench/results.md)
+#: in a take that mostly holds still is not motion.  Real takes rest at 0.23 or more (bench/still.py)
 REST_FLOOR = 0.2
 
 

@@ -86,7 +86,8 @@ def _method(Z: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
 
 #: a take whose reduced trajectory never moves faster than this (feature units per second: about 35 degrees
 #: per second at one joint) holds still: every method finds no boundary in it, as sensor noise or the
-#: filter's rounding only points anywhere.  Real takes peak at 2.7 or more, 0.1-degree noise at under 0.2
+#: filter's rounding only points anywhere.  Real takes peak at 2.7 or more, 1e-3 rad of per-channel jitter on
+#: 160 channels at under 0.17 (bench/still.py)
 STILL_SPEED = 0.4
 
 

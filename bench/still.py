@@ -3,7 +3,8 @@
 
     .venvs/dev/bin/python bench/still.py
 
-For each bundled take (tests/data) and each labelled recording (bench/data),
+For each bundled take (tests/data) and each labelled recording (bench/data;
+also its markers' positions, the bench's second feature set, in metres),
 and for motionless takes with per-channel jitter, the reduced trajectory's
 speed in feature units per second (filtered and reduced as ``core.segment``
 does): its peak, its 90th percentile, and HCC+'s rest threshold (``REST`` x
@@ -15,7 +16,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
-from labels import FPS, load, rotation_features
+from labels import FPS, load, position_features, rotation_features
 
 from mocapseg import core
 from mocapseg.core import baselines, features, hccplus
@@ -40,7 +41,9 @@ def main() -> None:
     print("|---|---:|---:|---:|---:|")
     takes = [(p.stem, features.stack(t.bones()), t.fps) for p in sorted((ROOT / "tests" / "data").glob("*.bvh"))
              for t in [bvh.read(p)]]  # fmt: skip
-    takes += [(r.name, rotation_features(r.markers), FPS) for r in load()]
+    recordings = load()
+    takes += [(r.name, rotation_features(r.markers), FPS) for r in recordings]
+    takes += [(f"{r.name} (positions, m)", position_features(r.markers), FPS) for r in recordings]
     for name, X, fps in takes:
         peak, moving = speeds(X, fps)
         print(f"| {name} | {fps:.0f} | {peak:.2f} | {moving:.2f} | {hccplus.REST * moving:.3f} |")

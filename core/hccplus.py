@@ -67,7 +67,7 @@ MOVING_PERCENTILE = 90.0
 SMALL = 0.5
 #: the body rests below this speed (feature units per second) whatever the take's own speeds: sensor noise
 #: in a take that mostly holds still is not motion.  Real takes rest at 0.23 or more (bench/still.py)
-REST_FLOOR = 0.2
+REST_FLOOR = 0.1
 
 
 def _close(mask: np.ndarray, gap: int) -> np.ndarray:
@@ -133,14 +133,15 @@ def cues(
     if moving <= 0:
         return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
     long_rest, short = hold * fps, max(1, round(gap * fps))
-    floor = max(rest * moving, REST_FLOOR / fps)  # the speed is per row
-    resting = _close(s < floor, short)
-    peaks, _ = signal.find_peaks(s, prominence=floor)
+    # the speed is per row; ``rest`` 0 switches rests off, their floor with them
+    resting_below = max(rest * moving, REST_FLOOR / fps) if rest > 0 else 0.0
+    resting = _close(s < resting_below, short)
+    peaks, _ = signal.find_peaks(s, prominence=resting_below)
     widths = signal.peak_widths(s, peaks, rel_height=0.5)[0]
     at_rest, brief = [], []
     spans = runs(resting)
     for i, (a, b) in enumerate(spans):
-        threshold = floor
+        threshold = resting_below
         if 0 < a and b < n - 1:  # measured against a small movement beside it
             local = _local(s, spans, i, rest, short, small * moving)
             if local is not None and local[1] - local[0] + 1 >= short:

@@ -1,4 +1,4 @@
-"""Every method against human primitive labels: nine pick-and-place recordings (bench/data/vmci_pick_and_place).
+"""Every method against human primitive labels: pick-and-place recordings of two people (bench/data/vmci_pick_and_place).
 
     .venvs/dev/bin/python bench/labels.py          # prints the tables (part of make bench)
 
@@ -13,10 +13,14 @@ Chance: each method's own boundaries, circularly shifted by a random offset
 within their recording (200 draws), scored the same way: what a method with
 the same number and spacing of cuts, placed without looking, would score.
 
-Cross-validated: for the settings a user can turn (``merge_angle`` and
-``min_length``, and the baselines' own constant), the value is chosen on
-eight recordings and scored on the ninth, for each recording in turn; the
-table reports the pooled held-out scores.
+People differ more than recordings do, so the first view is per person:
+each method at its defaults, and with the settings a user can turn
+(``merge_angle`` and ``min_length``, and the baselines' own constant) chosen
+on the other person and scored on this one (leave one person out), with
+each person's F1, chance and the worse of the two.  The second view leaves
+one recording out: the value is chosen on the other recordings of both
+people and scored on the one left out, for each in turn; the table reports
+the pooled held-out scores.
 """
 
 from __future__ import annotations
@@ -49,6 +53,19 @@ class Recording:
     def reference(self, tolerance: int) -> np.ndarray:
         """The boundaries to find: the labelled edges, without those within ``tolerance`` of either end."""
         return self.edges[(self.edges > tolerance) & (self.edges < self.frames - 1 - tolerance)]
+
+
+def person(name: str) -> str:
+    """The person a recording is of: ``subject1_run3`` -> ``subject1``."""
+    return name.split("_run")[0]
+
+
+def people(recordings: list[Recording]) -> dict[str, list[int]]:
+    """Each person's recordings, as indices into ``recordings``."""
+    out: dict[str, list[int]] = {}
+    for i, r in enumerate(recordings):
+        out.setdefault(person(r.name), []).append(i)
+    return out
 
 
 def _read_tsv(path: Path) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -177,51 +194,90 @@ def cut(seg: core.Segmentation, choice: dict[str, float]) -> np.ndarray:
     return rows[keep]
 
 
-def cross_validated(segs: list[core.Segmentation], recordings: list[Recording], method: str, tolerance: int):
-    """Leave one recording out: the grid point best on the other eight, scored on the one left out."""
+def _choose(cuts: list[list[np.ndarray]], recordings: list[Recording], train: list[int], tolerance: int) -> int:
+    """The grid point with the best pooled F1 on the ``train`` recordings."""
+    chosen = [recordings[j] for j in train]
+    return int(np.argmax([pooled([c[g] for c in (cuts[j] for j in train)], chosen, tolerance)[2]
+                          for g in range(len(cuts[0]))]))  # fmt: skip
+
+
+def cross_validated(segs: list[core.Segmentation], recordings: list[Recording], method: str, tolerance: int,
+                    groups: list[list[int]]):  # fmt: skip
+    """Leave one group of recordings out: the grid point best on the others, scored on the group left out.
+
+    Returns each recording's held-out boundaries and the point chosen for it."""
     points = grid(method)
     cuts = [[cut(s, c) for c in points] for s in segs]  # recording x grid point
-    held_out, chosen = [], []
-    for i in range(len(recordings)):
-        train = [j for j in range(len(recordings)) if j != i]
-        scores = [pooled([cuts[j][g] for j in train], [recordings[j] for j in train], tolerance)[2]
-                  for g in range(len(points))]  # fmt: skip
-        best = int(np.argmax(scores))
-        held_out.append(cuts[i][best])
-        chosen.append(points[best])
+    held_out: list[np.ndarray] = [np.empty(0)] * len(recordings)
+    chosen: list[dict[str, float]] = [{}] * len(recordings)
+    for group in groups:
+        best = _choose(cuts, recordings, [j for j in range(len(recordings)) if j not in group], tolerance)
+        for i in group:
+            held_out[i], chosen[i] = cuts[i][best], points[best]
     return held_out, chosen
+
+
+def _settings(chosen: list[dict[str, float]]) -> str:
+    return "; ".join(sorted({", ".join(f"{k} {v:g}" for k, v in c.items()) for c in chosen}))
+
+
+def per_person(segs, recordings, method: str, tolerance: int) -> list[str]:
+    """Two rows: the method at its defaults, and with its settings chosen on the other person."""
+    groups = people(recordings)
+    held, chosen = cross_validated(segs, recordings, method, tolerance, list(groups.values()))
+    rows = []
+    picked = "; ".join(f"for {p}: {_settings([chosen[rows[0]]])}" for p, rows in groups.items())
+    for label, predictions, settings in (("defaults", [s.boundaries for s in segs], ""),
+                                         ("chosen on the other person", held, f" ({picked})")):  # fmt: skip
+        cells, scores = [], []
+        for rows_of in groups.values():
+            p = [predictions[i] for i in rows_of]
+            r = [recordings[i] for i in rows_of]
+            f = pooled(p, r, tolerance)[2]
+            scores.append(f)
+            cells.append(f"{f:.3f} | {chance(p, r, tolerance):.3f}")
+        rows.append(f"| {method} | {label}{settings} | {' | '.join(cells)} | **{min(scores):.3f}** |")
+    return rows
 
 
 def tables() -> str:
     recordings = load()
+    groups = people(recordings)
     seconds = sum(r.frames for r in recordings) / FPS
     refs = [sum(len(r.reference(t)) for r in recordings) for t in TOLERANCES]
     counts = ", ".join(f"{n} at {t} frames ({n / seconds:.2f} per second)" for n, t in zip(refs, TOLERANCES))
+    who = ", ".join(f"{p} ({len(rows)} recordings)" for p, rows in groups.items())
     out = [
-        f"{len(recordings)} recordings, {seconds:.0f} s; reference boundaries (those within the tolerance of "
-        f"either end left out): {counts}. Pooled one-to-one matching; chance = the same cuts circularly "
-        f"shifted (mean of {CHANCE_DRAWS} draws).",
+        f"{len(recordings)} recordings of {who}, {seconds:.0f} s; reference boundaries (those within the "
+        f"tolerance of either end left out): {counts}. Pooled one-to-one matching; chance = the same cuts "
+        f"circularly shifted (mean of {CHANCE_DRAWS} draws).",
     ]
     for feature_name, build in FEATURES.items():
         X = [build(r.markers) for r in recordings]
+        segs = {method: [core.segment(x, FPS, method=method) for x in X] for method in core.METHODS}
         for tolerance in TOLERANCES:
-            header = f"\n**{feature_name} features, tolerance {tolerance} frames ({tolerance / FPS:.2f} s)**\n"
+            title = f"{feature_name} features, tolerance {tolerance} frames ({tolerance / FPS:.2f} s)"
+            head = " | ".join(f"{p} F1 | {p} chance" for p in groups)
+            rows = [f"| method | settings | {head} | worse person |",
+                    "|---|---|" + "---:|" * (2 * len(groups) + 1)]  # fmt: skip
+            for method in core.METHODS:
+                rows += per_person(segs[method], recordings, method, tolerance)
+            out.append(f"\n**{title}: per person**\n\n" + "\n".join(rows))
             rows = [
                 "| method | settings | precision | recall | F1 | chance F1 | boundaries/s |",
                 "|---|---|---:|---:|---:|---:|---:|",
             ]
             for method in core.METHODS:
-                segs = [core.segment(x, FPS, method=method) for x in X]
-                predictions = [s.boundaries for s in segs]
+                predictions = [s.boundaries for s in segs[method]]
                 p, r, f, rate = pooled(predictions, recordings, tolerance)
                 rows.append(f"| {method} | defaults | {p:.3f} | {r:.3f} | {f:.3f} | "
                             f"{chance(predictions, recordings, tolerance):.3f} | {rate:.2f} |")  # fmt: skip
-                held, chosen = cross_validated(segs, recordings, method, tolerance)
+                held, chosen = cross_validated(segs[method], recordings, method, tolerance,
+                                               [[i] for i in range(len(recordings))])  # fmt: skip
                 p, r, f, rate = pooled(held, recordings, tolerance)
-                picked = sorted({", ".join(f"{k} {v:g}" for k, v in c.items()) for c in chosen})
-                rows.append(f"| {method} | held-out fold ({'; '.join(picked)}) | {p:.3f} | {r:.3f} | {f:.3f} | "
-                            f"{chance(held, recordings, tolerance):.3f} | {rate:.2f} |")  # fmt: skip
-            out.append(header + "\n" + "\n".join(rows))
+                rows.append(f"| {method} | held-out recording ({_settings(chosen)}) | {p:.3f} | {r:.3f} | "
+                            f"{f:.3f} | {chance(held, recordings, tolerance):.3f} | {rate:.2f} |")  # fmt: skip
+            out.append(f"\n**{title}: leave one recording out**\n\n" + "\n".join(rows))
     return "\n".join(out)
 
 

@@ -4,12 +4,12 @@
 
 Writes bench/results.md, bench/f1.png and bench/time.png, and prints the tables.
 
-- Real human primitive labels (bench/labels.py): nine pick-and-place
-  recordings, every method at its defaults and cross-validated, with the
-  chance level beside it.
-- Semi-synthetic takes with known boundaries (bench/synthetic.py), three
+- Real human primitive labels (bench/labels.py): fifteen pick-and-place
+  recordings of two people, every method at its defaults and with its
+  settings chosen on the other person, with the chance level beside it.
+- Semi-synthetic takes with known boundaries (bench/synthetic.py), eleven
   regimes, evaluation seeds 0-4; every method's free parameter (and HCC+'s)
-  was chosen on the separate tuning seeds 100-101.
+  was chosen on the separate tuning seeds 100-103.
 - Real CMU takes without labels: boundaries per second and stability (the
   same take at 120 fps and resampled to 60 fps, and with small noise added).
 - Speed: every method on the same 6250 CMU frames, and HCC from 10^3 to 10^6 rows.
@@ -160,20 +160,22 @@ def regime_table(takes) -> str:
 #: HCC+ with one cue taken away at a time (its constants, set so the cue never fires); merge angle in degrees
 ABLATION = {
     "HCC (the paper)": None,
-    "rests only (no dips)": ({"dip": 2.0}, 45.0),
-    "dips only (no rests)": ({"rest": 0.0}, 45.0),
-    "rests cut once, never at both ends": ({"hold": 1e9, "still": 1e9}, 45.0),
-    "long rests by their length only (no stillness)": ({"still": 1e9}, 45.0),
-    "rests beside small movements not measured apart": ({"small": 0.0}, 45.0),
+    "rests only (no dips)": ({"dip": 2.0, "stop": 2.0}, 60.0),
+    "dips only (no rests)": ({"rest": 0.0}, 60.0),
+    "rests cut once, never at both ends": ({"pause": 1e9}, 60.0),
+    "movements end where the take's rest threshold says, not at a tenth of their own peak": ({"edge": 0.0}, 60.0),
+    "deep dips merged like any other (no stops)": ({"stop": 2.0}, 60.0),
     "no hierarchy (every dip kept)": ({}, 0.0),
-    "HCC+ at the paper's 90 degrees": ({}, 90.0),
-    "HCC+ (45 degrees)": ({}, 45.0),
+    "HCC+ at 45 degrees": ({}, 45.0),
+    "HCC+ at the paper's 90 degrees (no dips)": ({}, 90.0),
+    "HCC+ (60 degrees)": ({}, 60.0),
 }
 
 
 def ablation_table(evaluation) -> str:
-    """What each cue adds: F1 on the real labels (rotation-like, 1/6 s) and over the synthetic regimes."""
+    """What each cue adds: F1 per person on the real labels (rotation-like, 1/6 s) and over the synthetic regimes."""
     recordings = labels.load()
+    groups = labels.people(recordings)
     label_Z = [reduce(labels.rotation_features(r.markers), labels.FPS) for r in recordings]
     rows = []
     for name, variant in ABLATION.items():
@@ -184,15 +186,18 @@ def ablation_table(evaluation) -> str:
             constants, merge_angle = variant
             return core.hccplus.boundaries(Z, fps, core.settings.threshold(merge_angle), **constants)
 
-        real = labels.pooled([cut(Z, labels.FPS) for Z in label_Z], recordings, labels.TOLERANCES[0])
+        found = [cut(Z, labels.FPS) for Z in label_Z]
+        real = [labels.pooled([found[i] for i in rows_of], [recordings[i] for i in rows_of], labels.TOLERANCES[0])[2]
+                for rows_of in groups.values()]  # fmt: skip
         per: dict[str, list[float]] = {}
         for Z, take in evaluation:
             per.setdefault(take.regime, []).append(evaluate.match(cut(Z, take.fps), take.truth, tolerance(take)).f1)
         regime_f1 = {k: float(np.mean(v)) for k, v in per.items()}
         worst = min(regime_f1, key=regime_f1.get)
-        rows.append([name, f"{real[2]:.3f}", f"{np.mean(list(regime_f1.values())):.3f}",
+        rows.append([name, *(f"{f:.3f}" for f in real), f"{np.mean(list(regime_f1.values())):.3f}",
                      f"{regime_f1[worst]:.3f} ({worst})"])  # fmt: skip
-    return speed.table(["variant", "real labels F1", "synthetic mean F1", "synthetic worst F1"], rows)
+    header = ["variant", *(f"{p} F1" for p in groups), "synthetic mean F1", "synthetic worst F1"]
+    return speed.table(header, rows)
 
 
 # --- real takes ---------------------------------------------------------------------------------
@@ -326,22 +331,24 @@ Produced by `make bench` (`bench/run.py`) in {time.perf_counter() - started:.0f}
 
 ## Real human primitive labels
 
-`bench/labels.py`: nine pick-and-place recordings of one person with hand-made primitive labels
-(`bench/data/vmci_pick_and_place`, BSD-3-Clause), 60 Hz optical markers turned into rotation-like
-features (back and hand orientations as quaternions, upper-arm and forearm directions in the back's
-frame) and into the arm markers' positions. "held-out fold": the settings in brackets were chosen on
-the other eight recordings, for each recording in turn; the scores are of the recordings left out.
+`bench/labels.py`: pick-and-place recordings of two people (nine of subject 1, six of subject 2) with
+hand-made primitive labels (`bench/data/vmci_pick_and_place`, BSD-3-Clause), 60 Hz optical markers
+turned into rotation-like features (back and hand orientations as quaternions, upper-arm and forearm
+directions in the back's frame) and into the arm markers' positions. "Per person": each person's
+pooled F1 and chance, and the worse of the two; "chosen on the other person": the settings in
+brackets were chosen on the other person's recordings (leave one person out). "Leave one recording
+out": the settings were chosen on the other fourteen recordings, for each recording in turn.
 
 {real}
 
 ## Table 1 analog: semi-synthetic takes with known boundaries
 
 Real poses of all four bundled skeletons joined by minimum-jerk submovements (`bench/synthetic.py`),
-nine regimes, seeds {", ".join(map(str, EVAL_SEEDS))} per regime. The baselines' parameters were tuned on
+{len(synthetic.REGIMES)} regimes, seeds {", ".join(map(str, EVAL_SEEDS))} per regime. The baselines' parameters were tuned on
 seeds {", ".join(map(str, TUNE_SEEDS))} (one value per method for all regimes, by mean F1); HCC has none;
 HCC+'s constants were chosen on the same tuning seeds together with the real labels
-(`bench/tune_hccplus.py`). The truth: the middle of each overlap or short hold, both ends of a hold of
-{synthetic.LONG_HOLD_S:g} s or more (and of a resting start or end that long). Chance: HCC+'s own cuts
+(`bench/tune_hccplus.py`). The truth, as people label: the middle of each overlap or short hold, both
+ends of a pause of {synthetic.PAUSE_S:g} s or more (and of a resting start or end that long). Chance: HCC+'s own cuts
 circularly shifted within each take (mean of 20 draws).
 
 {quality}
@@ -355,17 +362,17 @@ The regimes as generated (turns: the angle in pose space between consecutive mov
 ## What each cue of HCC+ adds
 
 HCC+ with one cue switched off at a time (`core.hccplus` constants set so the cue never fires), on
-the real labels (rotation-like features, 1/6 s, pooled over the nine recordings; the constants were
-chosen on these labels, so `bench/tune_hccplus.py`'s nested cross-validation is the honest figure
-for the full method) and on the synthetic evaluation seeds.
+the real labels (rotation-like features, 1/6 s, pooled per person; the constants were chosen on
+these labels, so `bench/tune_hccplus.py`'s leave-one-person-out figures are the honest ones for the
+full method) and on the synthetic evaluation seeds.
 
 {ablation}
 
 ## How HCC+'s constants were chosen
 
-`bench/tune_hccplus.py`: a grid over `rest`, `hold`, `still`, `dip`, `gap` and the merge angle; of the points
-that meet the rule on the synthetic tuning seeds, the one best on the labels wins, chosen inside each
-fold of a leave-one-recording-out cross-validation:
+`bench/tune_hccplus.py`: a grid over `rest`, `edge`, `pause`, `dip`, `stop` and the merge angle; of the
+points that meet the rule on the synthetic tuning seeds, the one whose worse person scores best wins.
+Leave one person out: chosen on one person, scored on the other:
 
 {tuning_text}
 ## Real takes without labels

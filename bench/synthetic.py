@@ -11,13 +11,15 @@ skeleton.  Each :class:`Regime` varies one thing real takes vary:
 - the frame rate (30, 60, 120 fps) and the sensor noise;
 - per-dimension timing jitter, so joints do not start and stop together.
 
-The truth: the middle of each overlap or short hold; both ends of a hold of
-``LONG_HOLD_S`` or more (the rest is a primitive of its own: an animator cuts
-where the body stops and where it starts again, never inside).  Each take
-starts and ends at rest for 0.2-1.5 s; the first movement's start and the
-last one's end count when that rest is ``LONG_HOLD_S`` or more.  A junction
-with an overlap always turns by at least 60 degrees: two overlapping
-movements in the same direction make one movement, marked by nothing.
+The truth follows how people label (bench/labels.py): the middle of each
+overlap or short hold; both ends of a pause of ``PAUSE_S`` or more (the
+pause is a primitive of its own: people mark where the body stops and where
+it starts again, never inside).  Each take starts and ends at rest for
+0.2-1.5 s; the first movement's start and the last one's end count when that
+rest is ``PAUSE_S`` or more.  In most regimes a junction with an overlap
+turns by at least 60 degrees; *any turn* has turns of every angle, and
+there a slowing between two movements in nearly the same direction is a
+boundary too.
 """
 
 from __future__ import annotations
@@ -40,7 +42,9 @@ SKELETONS = {
     "golf": ("cmuGolf",),
 }
 REFERENCE_POSE_TAKES = SKELETONS["motionbuilder"]
-#: a hold this long (seconds) or longer is a primitive of its own: cut at both ends
+#: a pause this long (seconds) or longer is a primitive of its own: marked at both ends, as people mark them
+PAUSE_S = 0.3
+#: no method may cut inside a hold this long (seconds) or longer, more than the tolerance from its ends
 LONG_HOLD_S = 0.5
 #: seeds whose takes choose constants and parameters, and the seeds that are scored; never the same
 TUNE_SEEDS = (100, 101, 102, 103)
@@ -58,12 +62,16 @@ class Regime:
     turn: tuple[float, float] = (0.0, 180.0)  #: degrees between consecutive movements in pose space
     jitter_s: float = 0.0  #: per-dimension timing jitter (seconds, uniform +-)
     duration: tuple[float, float] = field(default=(0.5, 1.2))  #: seconds per movement
+    #: the share of junctions that stop (a hold, no overlap); the others overlap without a hold.  None: every
+    #: junction draws both, and the hold less the overlap is what it gets
+    stop_share: float | None = None
 
 
 _STOPS = {"hold": (0.1, 0.4)}
 _COARTICULATED = {"overlap": (0.1, 0.3), "turn": (60.0, 180.0), "jitter_s": 0.05}
 REGIMES: tuple[Regime, ...] = (
     Regime("stops", "short holds (0.1-0.4 s), any turn", **_STOPS),
+    Regime("pauses", "pauses of 0.1-1.5 s, any turn: both ends of those of 0.3 s or more", hold=(0.1, 1.5)),
     Regime("long holds", "holds of 0.5-2 s, any turn: cut where the body stops and starts", hold=(0.5, 2.0)),
     Regime("small turns", "short holds, turns of 0-45 degrees", hold=(0.1, 0.4), turn=(0.0, 45.0)),
     Regime("co-articulated", "10-30 % overlap, turns of 60-180 degrees, joints jittered", **_COARTICULATED),
@@ -73,6 +81,8 @@ REGIMES: tuple[Regime, ...] = (
     Regime("30 fps", "stops and overlaps mixed, at 30 fps", fps=30.0, hold=(0.0, 0.3), **_COARTICULATED),
     Regime("120 fps", "stops and overlaps mixed, at 120 fps", fps=120.0, hold=(0.0, 0.3), **_COARTICULATED),
     Regime("noisy", "stops and overlaps mixed, noise x5", noise=0.01, hold=(0.0, 0.3), **_COARTICULATED),
+    Regime("any turn", "10-30 % overlap, turns of 0-180 degrees, a fifth of junctions a 0.1-0.4 s stop",
+           overlap=(0.1, 0.3), turn=(0.0, 180.0), jitter_s=0.05, hold=(0.1, 0.4), stop_share=0.2),
 )
 BY_NAME = {r.name: r for r in REGIMES}
 
@@ -162,8 +172,9 @@ def generate(regime: Regime | str, seed: int, *, frames_at_60: int = 6000) -> Sy
     starts, durations, steps, truth, holds, turns = [], [], [], [], [], []
     lead = rng.uniform(0.2, 1.5) * fps  # the take starts and ends at rest
     t, step = lead, None  # frames
-    if lead >= LONG_HOLD_S * fps:
+    if lead >= PAUSE_S * fps:
         truth.append(lead)
+    if lead >= LONG_HOLD_S * fps:
         holds.append((0.0, lead))
     end = frames_at_60 / 60.0 * fps
     while t < end - 1.5 * fps:
@@ -178,16 +189,22 @@ def generate(regime: Regime | str, seed: int, *, frames_at_60: int = 6000) -> Sy
         pose = target
         hold = rng.uniform(*regime.hold) * fps
         overlap = rng.uniform(*regime.overlap) * duration
+        if regime.stop_share is not None:
+            if rng.uniform() < regime.stop_share:
+                overlap = 0.0
+            else:
+                hold = 0.0
         if hold >= LONG_HOLD_S * fps:
-            truth += [t + duration, t + duration + hold]
             holds.append((t + duration, t + duration + hold))
+        if hold >= PAUSE_S * fps:
+            truth += [t + duration, t + duration + hold]
         else:
             truth.append(t + duration + (hold - overlap) / 2)
         t += duration + hold - overlap
     last = max(s + d for s, d in zip(starts, durations, strict=True))
     tail = rng.uniform(0.2, 1.5) * fps
     # the last movement's end is a boundary only when a long rest follows it
-    truth = [b for b in truth if b < last - 1] + ([last] if tail >= LONG_HOLD_S * fps else [])
+    truth = [b for b in truth if b < last - 1] + ([last] if tail >= PAUSE_S * fps else [])
     n = int(np.ceil(last + tail))
     if tail >= LONG_HOLD_S * fps:
         holds.append((last, n - 1.0))

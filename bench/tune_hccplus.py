@@ -1,23 +1,25 @@
-"""How HCC+'s constants were chosen, and what that choice scores on data it did not see.
+"""How HCC+'s constants were chosen, and what that choice scores on a person it was not chosen on.
 
     .venvs/dev/bin/python bench/tune_hccplus.py     # also part of make bench (bench/results.md)
 
-The constants (``core.hccplus``: REST, HOLD_S, STILL_S, DIP, GAP_S, and the
-default merge angle) are chosen on two things at once: the real labels
-(bench/labels.py, rotation-like features) and the synthetic tuning seeds
-(bench/synthetic.py, ``TUNE_SEEDS``, never scored).  Of the grid points that
-score at least ``FLOOR`` and at least every other method of bench/run.py (each
-with the parameter it gets there) in every synthetic regime, the one with the
-best pooled F1 on the labelled recordings wins (all at 1/6 s): labels alone
-would trade any regime away for a few labelled cuts.  When no point
-qualifies, the one that falls short by least.  The script also runs the looser
-rule, every regime at least ``FLOOR`` only, to show what the labels alone
-would choose; the shipped constants follow the first rule.
+The constants (``core.hccplus``: REST, EDGE, PAUSE_S, DIP, STOP, and the
+default merge angle) are chosen on two things at once: the real labels of
+the two people in bench/data (bench/labels.py, rotation-like features) and
+the synthetic tuning seeds (bench/synthetic.py, ``TUNE_SEEDS``, never scored).
+Of the grid points that score at least ``FLOOR`` and at least every other
+method of bench/run.py (each with the parameter it gets there) in every
+synthetic regime, the one whose worst person scores best wins (pooled F1 at
+1/6 s per person): labels alone would trade any regime away for a few
+labelled cuts, and one person's habits for the other's.  When no point
+qualifies, the one that falls short by least.  The script also runs the
+looser rule, every regime at least ``FLOOR`` only, to show what the labels
+alone would choose; the shipped constants follow the first rule.
 
-Nested cross-validation: for each recording in turn, the grid point best on
-the other eight (with the tuning seeds) is scored on the one left out; the
-pooled held-out F1 is what the choice is worth on a new recording.  The
-shipped constants are the grid point best on all nine.
+Leave one person out: for each person, the grid point best on the other
+person (with the tuning seeds) is scored on this one.  That is what the
+choice is worth on a person it has not seen, the figure to expect on a new
+person; leaving one recording out (the second view) lets a person's other
+recordings choose for them, and says more than a new person will see.
 """
 
 from __future__ import annotations
@@ -37,12 +39,12 @@ from mocapseg.dev import evaluate
 #: the lowest F1 a grid point may score in any synthetic regime
 FLOOR = 0.90
 GRID = {
-    "rest": (0.115, 0.13, 0.145),
-    "hold": (0.55, 0.6, 0.65, 0.7),
-    "still": (0.4, 0.45, 0.5),
-    "dip": (0.25, 0.3, 0.35, 0.4),
-    "gap": (0.05, 0.1),
-    "merge_angle": (30.0, 45.0, 60.0, 90.0),
+    "rest": (0.115, 0.145, 0.175),
+    "edge": (0.08, 0.1, 0.13, 0.16),
+    "pause": (0.35, 0.4, 0.45, 0.5, 0.55),
+    "dip": (0.3, 0.4, 0.5),
+    "stop": (0.5, 0.6, 0.7),
+    "merge_angle": (30.0, 45.0, 60.0),
 }
 
 
@@ -83,35 +85,49 @@ def shortfall(takes, point, targets: dict[str, float]) -> tuple[float, float]:
     return max(gaps.values()), min(np.mean(v) for v in per.values())
 
 
-def nested(recordings, cuts, short, worst, grid) -> list[str]:
-    """The nested cross-validation under one rule, and the grid point best on all recordings, as lines."""
+def _label(point: dict[str, float]) -> str:
+    return ", ".join(f"{k} {v:g}" for k, v in point.items())
+
+
+def validate(recordings, cuts, short, worst, grid) -> list[str]:
+    """Leave one person out and leave one recording out under one rule, and the shipped point, as lines."""
     tolerance = labels.TOLERANCES[0]
+    people = labels.people(recordings)
 
-    def objective(g: int, train: list[int]) -> float:
-        f1 = labels.pooled([cuts[g][j] for j in train], [recordings[j] for j in train], tolerance)[2]
-        return f1 if short[g] <= 0 else -1.0 - short[g]
+    def f1(g: int, rows: list[int]) -> float:
+        return labels.pooled([cuts[g][j] for j in rows], [recordings[j] for j in rows], tolerance)[2]
 
-    held, chosen = [], []
+    def objective(g: int, groups: list[list[int]]) -> tuple[float, float]:
+        """The worst group's F1 where the synthetic rule holds, below -1 by the shortfall where it does not; on
+        ties (F1 counts matches, so points often tie) the better worst synthetic regime."""
+        return (min(f1(g, rows) for rows in groups) if short[g] <= 0 else -1.0 - short[g]), worst[g]
+
+    lines = ["| held-out person | chosen on | chosen point | F1 on the held-out person |", "|---|---|---|---:|"]
+    held = {}
+    for person, rows in people.items():
+        others = [r for p, r in people.items() if p != person]
+        best = max(range(len(grid)), key=lambda g: objective(g, others))
+        held[person] = f1(best, rows)
+        names = ", ".join(p for p in people if p != person)
+        lines.append(f"| {person} | {names} | {_label(grid[best])} | {held[person]:.3f} |")
+    lines += ["", f"- leave one person out: worst person **{min(held.values()):.3f}**"]
     everyone = list(range(len(recordings)))
+    fold = []
     for i in everyone:
-        train = [j for j in everyone if j != i]
-        best = max(range(len(grid)), key=lambda g: objective(g, train))
-        held.append(cuts[best][i])
-        chosen.append(best)
-    p, r, f, rate = labels.pooled(held, recordings, tolerance)
-    lines = [f"- nested leave-one-recording-out, rotation-like, 1/6 s: precision {p:.3f} recall {r:.3f} "
-             f"**F1 {f:.3f}** ({rate:.2f} boundaries/s)"]  # fmt: skip
-    for g in sorted(set(chosen)):
-        lines.append(f"  - chosen in {chosen.count(g)} folds: {grid[g]} (worst synthetic regime {worst[g]:.3f}, "
-                     f"{-short[g]:+.3f} over the target in its tightest regime)")  # fmt: skip
-    best = max(range(len(grid)), key=lambda g: objective(g, everyone))
-    f_all = labels.pooled(cuts[best], recordings, tolerance)[2]
-    lines.append(f"- on all nine: {grid[best]}: labels F1 {f_all:.3f}, worst synthetic regime {worst[best]:.3f}")
+        best = max(range(len(grid)), key=lambda g: objective(g, [[j for j in everyone if j != i]]))
+        fold.append(cuts[best][i])
+    p, r, f, rate = labels.pooled(fold, recordings, tolerance)
+    lines.append(f"- leave one recording out (the second view): precision {p:.3f} recall {r:.3f} F1 {f:.3f} "
+                 f"({rate:.2f} boundaries/s)")  # fmt: skip
+    best = max(range(len(grid)), key=lambda g: objective(g, list(people.values())))
+    each = ", ".join(f"{person} {f1(best, rows):.3f}" for person, rows in people.items())
+    lines.append(f"- chosen on both people: {_label(grid[best])}: in-sample F1 {each}; worst synthetic regime "
+                 f"{worst[best]:.3f} ({-short[best]:+.3f} over the target in its tightest regime)")  # fmt: skip
     return lines
 
 
 def report() -> str:
-    """Both rules' nested cross-validation, as Markdown."""
+    """Both rules' validation, as Markdown."""
     recordings = labels.load()
     label_Z = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
     takes = run.synthetic_takes(synthetic.TUNE_SEEDS)
@@ -123,7 +139,7 @@ def report() -> str:
                        (False, f"every regime at least {FLOOR} only")):  # fmt: skip
         targets = {r: max(FLOOR, others[r]) if beat else FLOOR for r in others}
         short, worst = np.array([shortfall(takes, p, targets) for p in grid]).T
-        out += [f"**{rule}**", "", *nested(recordings, cuts, short, worst, grid), ""]
+        out += [f"**{rule}**", "", *validate(recordings, cuts, short, worst, grid), ""]
     return "\n".join(out)
 
 

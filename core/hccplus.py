@@ -6,68 +6,91 @@ people cut at: the body stopping and starting again, and slowing down
 between two movements; and at rest, where the velocity is filtered noise
 pointing anywhere, it cuts a hold into many pieces.  HCC+ keeps HCC's
 clustering (smallest cosine distance first, least-squares slopes) but starts
-it from primitives bounded by three cues read off the reduced trajectory's
-speed, measured against the take's typical moving speed (its 90th
-percentile, so a take that rests half the time is read like one that never
-does):
+it from primitives bounded by cues read off the reduced trajectory's speed:
 
-- **rests**: runs slower than ``rest`` x that speed, and always those slower
-  than :data:`REST_FLOOR` (pauses shorter than ``gap`` seconds closed).  A
-  long rest is a primitive of its own, cut where the body stops and where
-  it starts again, never inside; a shorter one is
-  cut once, in its middle.  A rest is long when it lasts ``hold`` seconds,
-  or when the body is still for ``still`` seconds of it: the run below the
-  threshold also holds the slow end and start of the movements beside it,
-  a share of each movement's length, which :func:`_borrowed` takes off (for a
-  bell-shaped, minimum-jerk speed profile, from the movement's width at half
-  its peak).  A take's own resting start or end is cut where the motion
-  starts or ends, when it is that long.  Beside a small movement (peaking
-  below ``small`` of the typical speed), whose slow start and end fall under
-  the take's threshold, a rest is measured against that movement's own
-  peak instead.
+- **rests**: runs slower than ``rest`` x the take's typical moving speed
+  (its 90th percentile, so a take that rests half the time is read like one
+  that never does), and always those slower than :data:`REST_FLOOR`
+  (pauses shorter than ``gap`` seconds closed).  Each movement beside a rest
+  ends and starts where its own speed falls to ``edge`` of its own peak (the
+  motor-control convention for a movement's onset and offset), so a fast
+  and a slow movement are each read by their own speed, and a small movement
+  whose slow start and end fall under the take's rest threshold still ends
+  where it slows to ``edge`` of its own peak.  When the body is
+  between the two movements for ``pause`` seconds or more, the rest is a
+  primitive of its own, cut at both ends and never inside, as people label
+  a pause; a shorter rest is cut once, where the body is slowest.  A take's
+  own resting start or end that long is cut where the motion starts or
+  ends.
 - **dips**: local minima of the speed outside rests that fall at least
   ``dip`` of the way from the lower neighbouring peak to zero: one movement
-  handing over to the next without stopping.
+  handing over to the next without stopping.  A dip that falls ``stop`` of
+  the way or more is a stop in all but name: the hierarchy never merges it.
 - **the hierarchy**: HCC then merges neighbouring primitives from those
   starting clusters exactly as the paper does, while they turn by at most
-  the merge angle.  Rests are never merged (the body stopped: whatever the
-  directions, a primitive ended there); a dip is removed when the movements
-  on either side go the same way, which is a hand slowing within one reach.
+  the merge angle.  A dip is removed when the movements on either side go
+  the same way, which is a hand slowing within one reach.
 
-Each boundary's strength is the merge angle above which it disappears
-(180 for rests).  What each cue adds is in :mod:`core`'s docstring and the
-README's ablation.  The constants and the 45-degree default were chosen on
-the real labels together with the synthetic tuning seeds, and scored by
-nested leave-one-recording-out cross-validation (bench/tune_hccplus.py).
+Every cut has a strength on one scale, in degrees, and a granularity of g
+keeps the cuts stronger than g (:func:`levels`): below 90, a dip's strength
+is the angle above which the hierarchy keeps it (a slowing that turns less
+merges first), and every dip is gone at 90, the deep ones too; from 90 to 180 the rests go,
+shortest first: a rest's strength is 90 + 90 x its length over the take's
+longest rest, and the longest (180) is never removed.  So the slider goes from
+every primitive at 0 to only the take's longest holds at 180.
+
+The constants and the 45-degree default were chosen by leave-one-person-out
+cross-validation on the real labels of two people together with the
+synthetic tuning seeds (bench/tune_hccplus.py); what each cue adds is in
+:mod:`core`'s docstring and the README's ablation.
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 from scipy import signal
 
 from . import hcc
 from .baselines import runs, speed
+from .settings import DEFAULT_MERGE_ANGLE
+from .settings import threshold as _threshold
 
 #: a row rests below this share of the take's typical moving speed (its 90th percentile)
-REST = 0.145
-#: a rest this long (seconds) or longer is a primitive of its own: cut at both ends
-HOLD_S = 0.65
-#: ... and so is a rest whose body is still this long, the slow end and start of the movements beside it
-#: taken off: a hold between short movements borrows little of them
-STILL_S = 0.4
+REST = 0.175
+#: a movement ends and starts where its speed is this share of its own peak
+EDGE = 0.1
+#: a rest whose movements end and start this many seconds apart (or more) is a pause: cut at both ends.  A hold
+#: of 0.3 s between two movements, plus their slow ends below ``EDGE``, lasts about this long
+PAUSE_S = 0.45
 #: pauses in a rest shorter than this (seconds) are closed
 GAP_S = 0.1
 #: a dip counts when the speed falls this share of the way from the lower neighbouring peak to zero
 DIP = 0.3
+#: ... and is never merged when it falls this share of the way or more: a stop in all but name
+STOP = 0.5
 #: the percentile of the speed taken as the take's typical moving speed
 MOVING_PERCENTILE = 90.0
-#: a movement peaking below this share of the typical moving speed is small: the rests beside it are
-#: measured against its own peak
-SMALL = 0.5
 #: the body rests below this speed (feature units per second) whatever the take's own speeds: sensor noise
 #: in a take that mostly holds still is not motion.  Real takes rest at 0.23 or more (bench/still.py)
 REST_FLOOR = 0.1
+
+
+@dataclass(frozen=True)
+class Cues:
+    """Where HCC+ starts its hierarchy from, each sorted: rows cut at rests (with the length of each one's rest
+    in rows), at stops (deep dips) and at dips (left to the hierarchy)."""
+
+    rests: np.ndarray
+    rest_rows: np.ndarray
+    stops: np.ndarray
+    dips: np.ndarray
+
+    @property
+    def walls(self) -> np.ndarray:
+        """The rows the hierarchy never merges."""
+        return np.union1d(self.rests, self.stops)
 
 
 def _close(mask: np.ndarray, gap: int) -> np.ndarray:
@@ -79,104 +102,106 @@ def _close(mask: np.ndarray, gap: int) -> np.ndarray:
     return mask
 
 
-def _local(s: np.ndarray, spans: list[tuple[int, int]], i: int, rest: float, gap: int,
-           small: float) -> tuple[int, int, float] | None:  # fmt: skip
-    """Rest ``i`` of ``spans`` measured against the movements on either side of it when one is small.
+def _ends(s: np.ndarray, a: int, b: int, before: int, after: int, edge: float) -> tuple[int, int]:
+    """Where the movement before the rest ``a..b`` ends and the one after it starts: the first row after the
+    earlier movement's peak, and the last row before the later one's, slower than ``edge`` x that peak.  The
+    movements span ``before..a-1`` and ``b+1..after-1``; the rest's own ends where there is none."""
+    end, start = a, b
+    if before < a:
+        peak = before + int(np.argmax(s[before:a]))
+        slow = np.flatnonzero(s[peak : b + 1] < edge * s[peak])
+        end = peak + int(slow[0]) if slow.size else a
+    if b + 1 < after:
+        peak = b + 1 + int(np.argmax(s[b + 1 : after]))
+        slow = np.flatnonzero(s[a : peak + 1] < edge * s[peak])
+        start = a + int(slow[-1]) if slow.size else b
+    return end, start
 
-    A movement peaking below ``small`` (``SMALL`` x the typical speed) spends its slow start
-    and end under the take's rest threshold, which would stretch the rests
-    beside it: such a rest is the run around its slowest row slower than
-    ``rest`` x the slower neighbouring movement's peak (pauses under ``gap``
-    rows closed).  Returns that run and its threshold, or None when neither movement is small.
-    """
-    a, b = spans[i]
-    peaks = []
-    if a > 0:
-        peaks.append(s[(spans[i - 1][1] + 1 if i else 0) : a].max())
-    if b < len(s) - 1:
-        peaks.append(s[b + 1 : (spans[i + 1][0] if i + 1 < len(spans) else len(s))].max())
-    if not peaks or min(peaks) >= small:
-        return None
-    threshold = rest * min(peaks)
-    still = _close(s[a : b + 1] < threshold, gap)
+
+def _slowest(s: np.ndarray, a: int, b: int, below: float) -> int:
+    """The middle of the slowest part of the rest ``a..b`` (slower than ``below``): the run around its slowest
+    row within a quarter of the way from its speed to ``below``, so noise in a flat hold does not pull the cut
+    to one end."""
     low = int(np.argmin(s[a : b + 1]))
-    p, q = next(((a + p, a + q) for p, q in runs(still) if p <= low <= q), (a + low, a + low))
-    return p, q, threshold
-
-
-def _slow_share(ratio: float) -> float:
-    """How much of a bell-shaped (minimum-jerk) movement is slower than ``ratio`` x its peak, at each end,
-    per its width at half the peak: what a rest measured by a threshold borrows from each movement beside it."""
-    if not 0 < ratio < 1:
-        return 0.0
-    start = (1 - np.sqrt(1 - np.sqrt(ratio))) / 2  # 30 t^2 (1 - t)^2 / 1.875 = ratio
-    return float(start / np.sqrt(1 - np.sqrt(0.5)))  # the half-peak width is sqrt(1 - sqrt(1/2)) of the movement
-
-
-def _borrowed(s: np.ndarray, a: int, b: int, threshold: float, peaks: np.ndarray, widths: np.ndarray) -> float:
-    """Rows of the rest ``a..b`` that are the slow end of the movement before it and the slow start of the one
-    after (``peaks`` of the speed, ``widths`` at half of each), when there is one."""
-    before, after = np.searchsorted(peaks, a), np.searchsorted(peaks, b, "right")
-    left = _slow_share(threshold / s[peaks[before - 1]]) * widths[before - 1] if before > 0 and a > 0 else 0.0
-    right = _slow_share(threshold / s[peaks[after]]) * widths[after] if after < len(peaks) and b < len(s) - 1 else 0.0
-    return left + right
+    slow = s[a : b + 1] <= s[a + low] + 0.25 * (below - s[a + low])
+    return next(a + (p + q) // 2 for p, q in runs(slow) if p <= low <= q)
 
 
 def cues(
-    Z: np.ndarray, fps: float, *, rest: float = REST, hold: float = HOLD_S, gap: float = GAP_S, dip: float = DIP,
-    small: float = SMALL, still: float = STILL_S,
-) -> tuple[np.ndarray, np.ndarray]:
-    """Rows cut at rests (never merged) and at dips (left to the hierarchy), each sorted."""
+    Z: np.ndarray, fps: float, *, rest: float = REST, edge: float = EDGE, pause: float = PAUSE_S,
+    gap: float = GAP_S, dip: float = DIP, stop: float = STOP,
+) -> Cues:  # fmt: skip
+    """The rests, stops and dips of a reduced trajectory ``Z`` at ``fps`` (see the module's docstring)."""
     s = speed(Z)
     n = len(s)
+    none = np.empty(0, dtype=np.int64)
     moving = float(np.percentile(s, MOVING_PERCENTILE))
     if moving <= 0:
-        return np.empty(0, dtype=np.int64), np.empty(0, dtype=np.int64)
-    long_rest, short = hold * fps, max(1, round(gap * fps))
+        return Cues(none, none, none, none)
+    short = max(1, round(gap * fps))
     # the speed is per row; ``rest`` 0 switches rests off, their floor with them
     resting_below = max(rest * moving, REST_FLOOR / fps) if rest > 0 else 0.0
     resting = _close(s < resting_below, short)
-    peaks, _ = signal.find_peaks(s, prominence=resting_below)
-    widths = signal.peak_widths(s, peaks, rel_height=0.5)[0]
-    at_rest, brief = [], []
+    cut: dict[int, int] = {}  # row -> the length of its rest
+    brief = []
     spans = runs(resting)
     for i, (a, b) in enumerate(spans):
-        threshold = resting_below
-        if 0 < a and b < n - 1:  # measured against a small movement beside it
-            local = _local(s, spans, i, rest, short, small * moving)
-            if local is not None and local[1] - local[0] + 1 >= short:
-                a, b, threshold = local
+        before = spans[i - 1][1] + 1 if i else 0
+        after = spans[i + 1][0] if i + 1 < len(spans) else n
+        end, start = _ends(s, a, b, before, after, edge)
+        long = start - end >= pause * fps
         length = b - a + 1
-        long = length >= long_rest or length - _borrowed(s, a, b, threshold, peaks, widths) >= still * fps
         if a == 0 or b == n - 1:  # the take's own resting start or end
             if long and length < n:
-                at_rest.append(b if a == 0 else a)
+                cut[start if a == 0 else end] = length
         elif long:
-            at_rest += [a, b]
+            cut[end] = cut[start] = length
         elif length >= short:
-            at_rest.append((a + b) // 2)
+            cut[_slowest(s, a, b, resting_below)] = length
         else:  # too brief to be a stop: a dip like any other
-            brief.append(a + int(np.argmin(s[a : b + 1])))
+            brief.append(_slowest(s, a, b, resting_below))
     minima, props = signal.find_peaks(-s, prominence=0)
     prominence = props["prominences"]
     depth = prominence / np.maximum(s[minima] + prominence, np.finfo(float).tiny)
-    dips = np.union1d(minima[(depth >= dip) & ~resting[minima]], brief)
-    rested = np.unique(np.array(at_rest, dtype=np.int64))
-    rested = rested[(rested > 0) & (rested < n - 1)]
-    return rested, np.setdiff1d(dips, rested).astype(np.int64)
+    outside = ~resting[minima]
+    rows = np.array(sorted(r for r in cut if 0 < r < n - 1), dtype=np.int64)
+    lengths = np.array([cut[r] for r in rows.tolist()], dtype=np.int64)
+    stops = np.setdiff1d(minima[(depth >= stop) & outside], rows)
+    dips = np.setdiff1d(np.union1d(minima[(depth >= dip) & outside], brief), np.union1d(rows, stops))
+    return Cues(rows, lengths, stops.astype(np.int64), dips.astype(np.int64))
+
+
+def rest_levels(lengths: np.ndarray) -> np.ndarray:
+    """Levels of rests of these lengths: the strength 90 + 90 x length / the longest, as a cosine distance
+    (1..2); ``inf`` for the longest, which no granularity removes."""
+    if lengths.size == 0:
+        return np.empty(0)
+    share = lengths / lengths.max()
+    out = np.array([_threshold(90.0 + 90.0 * x) for x in share.tolist()])
+    out[share >= 1.0] = np.inf
+    return out
 
 
 def levels(Z: np.ndarray, fps: float, **constants: float) -> np.ndarray:
-    """Every row's level (cosine distance, as :func:`core.hcc.levels`): ``inf`` at rests, the distance at
-    which the hierarchy merges it at dips, 0 elsewhere.  A row is a boundary at ``t`` iff its level is > ``t``."""
-    rested, dips = cues(Z, fps, **constants)
-    n = len(Z)
-    cuts = np.union1d(rested, dips)
+    """Every row's level (a cosine distance, as :func:`core.hcc.levels`; its strength in degrees is
+    ``settings.angle(level)``): a row is a boundary at ``t`` iff its level is > ``t``.
+
+    Dips: the distance at which the hierarchy merges them, at most 1 (90 degrees), which stops (deep dips)
+    reach; rests: :func:`rest_levels`; 0 elsewhere.
+    """
+    found = cues(Z, fps, **constants)
+    walls = found.walls
+    cuts = np.union1d(walls, found.dips)
     if cuts.size == 0:
-        return np.zeros(n)
-    return hcc.levels(Z, start=[0, *cuts.tolist()], walls=rested)
+        return np.zeros(len(Z))
+    level = np.minimum(hcc.levels(Z, start=[0, *cuts.tolist()], walls=walls), 1.0)
+    level[found.rests] = rest_levels(found.rest_rows)
+    return level
 
 
-def boundaries(Z: np.ndarray, fps: float, threshold: float = 1.0, **constants: float) -> np.ndarray:
-    """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) at ``fps``, merging up to ``threshold``."""
+def boundaries(Z: np.ndarray, fps: float, threshold: float | None = None, **constants: float) -> np.ndarray:
+    """HCC+ boundaries of a reduced trajectory ``Z`` (frames x k) at ``fps``, keeping the cuts whose level is
+    above ``threshold`` (a cosine distance; None: HCC+'s default granularity)."""
+    if threshold is None:
+        threshold = _threshold(DEFAULT_MERGE_ANGLE["hcc+"])
     return np.flatnonzero(levels(Z, fps, **constants) > threshold)

@@ -28,8 +28,9 @@ class Segmentation:
     """
 
     boundaries: np.ndarray
-    #: per boundary, in degrees: for HCC and HCC+ the merge angle above which it disappears (180: never,
-    #: an HCC+ rest); for the baselines the angle between the least-squares directions on either side
+    #: per boundary, in degrees: for HCC and HCC+ the granularity (merge angle) above which it disappears (for
+    #: HCC+ a dip's lies below 90, a rest's from 90 to 180, the take's longest rest's 180: never); for the
+    #: baselines the angle between the least-squares directions on either side
     strengths: np.ndarray
     frames: int
     fps: float

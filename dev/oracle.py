@@ -44,19 +44,23 @@ def boundaries(Z: np.ndarray, threshold: float | np.ndarray = 1.0, start: np.nda
     return np.array([b for _, b in spans[:-1]], dtype=np.int64)
 
 
-def hccplus_boundaries(Z: np.ndarray, fps: float, threshold: float = 1.0) -> np.ndarray:
+def hccplus_boundaries(Z: np.ndarray, fps: float, threshold: float) -> np.ndarray:
     """HCC+ (``core.hccplus``) at one threshold, as the literal HCC above run from its cues.
 
-    The rests and dips are ``core.hccplus``'s own; what this checks is that
-    its levels, computed once, give at every threshold what clustering from
-    those starting primitives with that threshold gives.
+    The rests, stops and dips are ``core.hccplus``'s own; what this checks is
+    that its levels, computed once, give at every threshold what clustering
+    from those starting primitives with that threshold gives, and that from
+    90 degrees on (a threshold of 1) only the rests stronger than it are left.
     """
     from ..core import hccplus
 
-    rested, dips = hccplus.cues(Z, fps)
-    cuts = np.union1d(rested, dips)
+    found = hccplus.cues(Z, fps)
+    if threshold >= 1.0:
+        return found.rests[hccplus.rest_levels(found.rest_rows) > threshold]
+    walls = found.walls
+    cuts = np.union1d(walls, found.dips)
     if cuts.size == 0:
         return cuts.astype(np.int64)
     limit = np.full(len(Z), float(threshold))
-    limit[rested] = -1.0  # a rest is never merged
+    limit[walls] = -1.0  # a rest or a stop is never merged
     return boundaries(Z, limit, start=[0, *cuts.tolist()])

@@ -11,17 +11,17 @@ from hypothesis import strategies as st
 
 from mocapseg import core
 from mocapseg.core import features, hcc, hccplus, lowpass
-from mocapseg.core.settings import threshold
+from mocapseg.core.settings import angle, threshold
 from mocapseg.dev import bvh, oracle
 from testdata import DATA
 
 FPS = 60.0
 
 
-def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=20) -> tuple[np.ndarray, list[int]]:
+def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=12) -> tuple[np.ndarray, list[int]]:
     """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between two strokes.
 
-    ``lead`` frames of rest at both ends (1/3 s by default, too short
+    ``lead`` frames of rest at both ends (0.2 s by default, too short
     to be cut) keep the filter's edge ringing out of the strokes.  The truth:
     the middle of each hold, or where two strokes touch.
     """
@@ -74,17 +74,16 @@ def test_a_long_hold_is_a_primitive_cut_where_the_body_stops_and_starts_and_neve
     np.testing.assert_allclose(plus, [stop, start], atol=6)
     seg = core.segment(Z, FPS)  # the default method, with the strength of each cut
     np.testing.assert_array_equal(seg.boundaries, hccplus.boundaries(seg.trajectory, FPS))
-    np.testing.assert_array_equal(seg.strengths, [180.0, 180.0])  # a rest never merges
+    np.testing.assert_array_equal(seg.strengths, [180.0, 180.0])  # the take's only rest: never removed
 
 
-@pytest.mark.parametrize("stroke", [30, 90])
-def test_a_half_second_hold_is_a_primitive_whatever_the_movements_beside_it(stroke: int) -> None:
-    # the rest measured by the threshold holds the movements' slow ends too: a share of each
-    # movement, so long strokes (1.5 s) lend it more than short ones (0.5 s)
+@pytest.mark.parametrize("stroke", [30, 60])
+def test_a_half_second_pause_is_cut_at_both_ends_as_people_label_it(stroke: int) -> None:
+    # each movement ends and starts where its speed is a tenth of its own peak, as people cut: within the
+    # 1/6 s scored, for short strokes (0.5 s) and long ones (1 s) alike
     hold = 30
     Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], frames=stroke, hold=hold, noise=1e-3)
     stop, start = truth[0] - hold // 2, truth[0] + hold // 2
-    # cut where the speed falls below the rest threshold, as people cut: within the 1/6 s scored
     np.testing.assert_allclose(hccplus.boundaries(Z, FPS), [stop, start], atol=10)
     Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], frames=stroke, hold=hold // 2, noise=1e-3)
     np.testing.assert_allclose(hccplus.boundaries(Z, FPS), truth, atol=3)  # half as long: one stop
@@ -92,7 +91,7 @@ def test_a_half_second_hold_is_a_primitive_whatever_the_movements_beside_it(stro
 
 def test_a_long_rest_at_the_start_is_cut_where_the_motion_starts_a_short_one_not() -> None:
     long, _ = min_jerk_path([(0, 0), (1, 0)], lead=90)
-    short, _ = min_jerk_path([(0, 0), (1, 0)], lead=20)
+    short, _ = min_jerk_path([(0, 0), (1, 0)], lead=12)
     cuts = hccplus.boundaries(long, FPS)
     assert len(cuts) == 2 and abs(cuts[0] - 90) <= 6 and abs(cuts[1] - 150) <= 6
     assert hccplus.boundaries(short, FPS).size == 0
@@ -101,15 +100,23 @@ def test_a_long_rest_at_the_start_is_cut_where_the_motion_starts_a_short_one_not
 def test_a_dip_between_movements_that_turn_is_cut_one_that_goes_on_merges() -> None:
     turning, middle = overlapping(120.0)
     np.testing.assert_allclose(hccplus.boundaries(turning, FPS), [middle], atol=4)
-    onwards, middle = overlapping(20.0, overlap=0.15)
-    rested, dips = hccplus.cues(onwards, FPS)
-    assert rested.size == 0 and np.abs(dips - middle).min() <= 4  # the body slows there ...
-    assert hccplus.boundaries(onwards, FPS, threshold=threshold(45.0)).size == 0  # ... but goes on the same way
+    onwards, middle = overlapping(20.0, overlap=0.3)
+    found = hccplus.cues(onwards, FPS)
+    assert found.rests.size == found.stops.size == 0 and np.abs(found.dips - middle).min() <= 4  # it slows ...
+    assert hccplus.boundaries(onwards, FPS, threshold=threshold(60.0)).size == 0  # ... but goes on the same way
     assert np.abs(hccplus.boundaries(onwards, FPS, threshold=threshold(10.0)) - middle).min() <= 4
 
 
+def test_a_dip_that_nearly_stops_is_cut_whatever_the_direction() -> None:
+    onwards, middle = overlapping(20.0, overlap=0.15)  # the speed falls to a sixth of its peak between them
+    found = hccplus.cues(onwards, FPS)
+    assert found.dips.size == 0 and np.abs(found.stops - middle).min() <= 4
+    np.testing.assert_allclose(hccplus.boundaries(onwards, FPS, threshold=threshold(60.0)), [middle], atol=4)
+    assert hccplus.boundaries(onwards, FPS, threshold=threshold(90.0)).size == 0  # a slowing, not a rest
+
+
 def test_straight_motion_and_rest_give_nothing() -> None:
-    Z, _ = min_jerk_path([(0, 0), (3, 0)], frames=200, lead=10)
+    Z, _ = min_jerk_path([(0, 0), (3, 0)], frames=120, lead=6)
     assert hccplus.boundaries(Z, FPS).size == 0
     assert hccplus.boundaries(np.zeros((50, 3)), FPS).size == 0
 
@@ -137,8 +144,8 @@ def test_its_levels_equal_the_literal_hcc_from_its_cues_at_every_threshold(name:
     seg = core.segment(features.stack(take.bones()), take.fps, method="hcc+")
     Z = seg.trajectory
     assert len(Z) > 1000
-    np.testing.assert_array_equal(seg.boundaries, oracle.hccplus_boundaries(Z, take.fps, threshold(45.0)))
-    for angle in (10.0, 30.0, 60.0, 90.0, 150.0):
+    np.testing.assert_array_equal(seg.boundaries, oracle.hccplus_boundaries(Z, take.fps, seg.settings.threshold))
+    for angle in (10.0, 30.0, 45.0, 90.0, 120.0, 150.0, 180.0):
         np.testing.assert_array_equal(
             seg.at(merge_angle=angle).boundaries, oracle.hccplus_boundaries(Z, take.fps, threshold(angle))
         )
@@ -152,8 +159,68 @@ def test_its_levels_equal_the_literal_hcc_on_random_walks(seed: int, n: int, k: 
     np.testing.assert_array_equal(hccplus.boundaries(Z, FPS, threshold=t), oracle.hccplus_boundaries(Z, FPS, t))
 
 
-def test_a_small_movement_between_two_stops_does_not_stretch_the_rests_beside_it() -> None:
+def test_a_small_movement_ends_where_it_slows_to_a_tenth_of_its_own_peak() -> None:
     # a quarter-size stroke between two full ones: its slow start and end lie below the take's rest threshold
-    Z, truth = min_jerk_path([(0, 0), (1, 0), (1, 0.25), (0, 0.25)], hold=24, noise=1e-4)
+    Z, truth = min_jerk_path([(0, 0), (1, 0), (1, 0.25), (0, 0.25)], hold=12, noise=1e-4)
     np.testing.assert_allclose(hccplus.boundaries(Z, FPS), truth, atol=3)  # one cut per stop
-    assert len(hccplus.boundaries(Z, FPS, small=0.0)) > len(truth)  # every rest measured against the take
+    stops = hccplus.boundaries(Z, FPS, edge=0.0)  # the movements' ends where the take's threshold says
+    assert len(stops) > len(truth)
+
+
+def pauses(holds: list[int], seed: int = 0) -> np.ndarray:
+    """Strokes turning by 90 degrees with these holds (frames) between them, lightly noisy."""
+    points = [(0, 0, 0)]
+    for i in range(len(holds) + 1):
+        x, y, z = points[-1]
+        points.append((x + (i % 2 == 0), y + (i % 2 == 1), z))
+    Z, _ = min_jerk_path(points, hold=0, noise=0.0)
+    parts, t = [], 12
+    frames = 60
+    for i, hold in enumerate([*holds, 0]):
+        parts.append(Z[t : t + frames])
+        parts.append(np.repeat(Z[t + frames - 1][None], hold, axis=0))
+        t += frames
+    path = np.concatenate([np.repeat(Z[:1], 12, axis=0), *parts, np.repeat(Z[-1:], 12, axis=0)])
+    path = path + np.random.default_rng(seed).normal(scale=1e-4, size=path.shape)
+    return lowpass.lowpass(path, FPS, 3.0, 5)
+
+
+def test_every_cut_has_a_finite_strength_a_rest_by_its_length_a_slowing_below_every_rest() -> None:
+    Z = pauses([6, 30, 120, 60])  # a brief stop, a half-second pause, two seconds, one second
+    seg = core.segment(Z, FPS)
+    rests = seg.strengths[seg.strengths > 90]
+    assert np.all(np.isfinite(seg.strengths)) and seg.strengths.max() == 180.0
+    assert len(rests) >= 6  # three pauses, each cut at both ends
+    found = hccplus.cues(Z, FPS)
+    order = np.argsort(found.rest_rows)
+    strengths = angle(hccplus.rest_levels(found.rest_rows)[order])
+    assert np.all(np.diff(strengths) >= 0) and strengths[0] < strengths[-1] == 180.0  # longer rests are stronger
+    slowings = seg.at(merge_angle=0.0).strengths
+    assert slowings[slowings <= 90].size == 0 or slowings[slowings <= 90].max() < rests.min()
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), holds=st.lists(st.integers(0, 150), min_size=1, max_size=6),
+       angles=st.lists(st.floats(0.0, 180.0), min_size=2, max_size=6, unique=True))  # fmt: skip
+def test_a_coarser_granularity_keeps_a_subset_of_the_cuts(seed: int, holds: list[int], angles: list[float]) -> None:
+    seg = core.segment(pauses(holds, seed), FPS)
+    kept = [set(seg.at(merge_angle=a).boundaries.tolist()) for a in sorted(angles)]
+    assert all(coarse <= fine for fine, coarse in itertools.pairwise(kept))
+
+
+def test_the_coarsest_end_keeps_only_the_longest_rest() -> None:
+    Z = pauses([30, 150, 60, 12])  # the two-second pause is the longest
+    seg = core.segment(Z, FPS)
+    coarsest = seg.at(merge_angle=180.0).boundaries
+    pause_start = 12 + 2 * 60 + 30  # the second pause, from the end of the second stroke
+    assert len(coarsest) == 2
+    np.testing.assert_allclose(coarsest, [pause_start, pause_start + 150], atol=10)
+    assert set(coarsest.tolist()) <= set(seg.boundaries.tolist())
+    assert len(seg.at(merge_angle=0.0).boundaries) >= len(seg.boundaries) > len(seg.at(merge_angle=120.0).boundaries)
+
+
+def test_the_paper_hcc_keeps_its_right_angle() -> None:
+    Z = pauses([30, 150])
+    seg = core.segment(Z, FPS, method="hcc")
+    np.testing.assert_array_equal(seg.boundaries, hcc.boundaries(seg.trajectory, 1.0))
+    assert seg.settings.angle == 90.0

@@ -1,4 +1,4 @@
-"""Every method against human primitive labels: pick-and-place recordings of two people (bench/data/vmci_pick_and_place).
+"""Every method against human primitive labels: pick-and-place recordings of two people (bench/data).
 
     .venvs/dev/bin/python bench/labels.py          # prints the tables (part of make bench)
 

@@ -344,8 +344,8 @@ out": the settings were chosen on the other fourteen recordings, for each record
 ## Table 1 analog: semi-synthetic takes with known boundaries
 
 Real poses of all four bundled skeletons joined by minimum-jerk submovements (`bench/synthetic.py`),
-{len(synthetic.REGIMES)} regimes, seeds {", ".join(map(str, EVAL_SEEDS))} per regime. The baselines' parameters were tuned on
-seeds {", ".join(map(str, TUNE_SEEDS))} (one value per method for all regimes, by mean F1); HCC has none;
+{len(synthetic.REGIMES)} regimes, seeds {", ".join(map(str, EVAL_SEEDS))} per regime. The baselines' parameters were
+tuned on seeds {", ".join(map(str, TUNE_SEEDS))} (one value per method for all regimes, by mean F1); HCC has none;
 HCC+'s constants were chosen on the same tuning seeds together with the real labels
 (`bench/tune_hccplus.py`). The truth, as people label: the middle of each overlap or short hold, both
 ends of a pause of {synthetic.PAUSE_S:g} s or more (and of a resting start or end that long). Chance: HCC+'s own cuts

@@ -17,29 +17,30 @@ Hierarchical Clustering with Cosine Distance":
 The default method is HCC+ (``method="hcc+"``); ``method="hcc"`` is the
 paper, exact.  What each of HCC+'s cues contributes, measured by switching
 it off (``make bench``; README, "What each cue adds"; F1 at 1/6 s on the
-nine labelled recordings / worst of the nine synthetic regimes):
+labelled recordings of subject 1 and subject 2 / worst of the eleven
+synthetic regimes):
 
-- the paper's HCC alone: 0.330 / 0.386.  It cuts every hold to pieces (the
-  velocity at rest points anywhere) and never where movements hand over
-  at less than a right angle;
-- rests, each cut at both ends when long, once when shorter: 0.720 /
-  0.640.  People label where a pause begins and where it ends; cut once,
-  rests give 0.311 on the labels and 0 on long holds;
-- a rest judged long by the stillness inside it (the movements' slow ends
-  taken off), not only by its length: 0.636 -> 0.663 on the labels;
-- a rest beside a small movement measured against that movement's peak:
-  0.656 -> 0.663 on the labels;
+- the paper's HCC alone: 0.330 and 0.578 / 0.388.  It cuts every hold to
+  pieces (the velocity at rest points anywhere) and never where movements
+  hand over at less than a right angle;
+- rests, a pause cut at both ends, a shorter rest once: cut once, rests
+  give 0.286 and 0.769 / 0.008.  Subject 1's labels mark both ends of a
+  pause, subject 2's often one boundary inside it;
+- each movement ending and starting at a tenth of its own peak speed, not
+  where the take's rest threshold says: 0.615 -> 0.655, 0.465 -> 0.753 /
+  0.740 -> 0.920;
 - dips, the body slowing between two movements without stopping: the
-  co-articulated regimes (0.640 -> 0.928 at the worst) for 0.075 of the
-  labels' F1, since a hand also slows within one labelled reach;
-- the hierarchy over those primitives at 45 degrees merges the dips across
-  which the movement goes on the same way: 0.645 -> 0.663 on the labels,
-  at 0.001 of the worst regime.  The paper's 90 degrees merges too much
-  where movements hand over at 60-90 degrees (0.878 at the worst).
+  co-articulated regimes (0.693 -> 0.939 in deep overlap) for 0.048 of
+  subject 1's F1, since a hand also slows within one labelled reach; deep
+  dips never merged: 0.865 -> 0.920 where movements turn by any angle;
+- the hierarchy over those primitives at 60 degrees merges the shallow dips
+  across which the movement goes on the same way: 0.637 -> 0.655 on subject 1.
 
-With its constants chosen inside each fold (bench/tune_hccplus.py) HCC+
-scores 0.644 on recordings it was not tuned on, the paper's best method
-(curvature) 0.549; it is first in every synthetic regime.
+Every HCC+ cut has a strength on one scale (:mod:`.hccplus`): slowings below
+90 degrees, rests from 90 to 180 by their length, so one granularity goes
+from every primitive to the take's longest holds.  With its constants chosen
+on one person (bench/tune_hccplus.py) HCC+ scores 0.557 on subject 1 and
+0.753 on subject 2; it is first in every synthetic regime.
 """
 
 from . import baselines, cosine, features, hcc, hccplus, lowpass, pca

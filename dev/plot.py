@@ -25,12 +25,13 @@ def draw_take(seg: Segmentation, path: Path, title: str = "", prefix: str = "pri
         top.plot(frames, Z[:, i], lw=1.2, label=f"movement direction {i + 1}")
     speed = baselines.speed(Z) * seg.fps
     middle.plot(frames, speed, color="0.35", lw=1.0, label="speed of the whole body (feature units / s)")
-    strength = ("strength of each cut: how sharply the motion turns there (degrees; 180: the body rests)"
+    strength = ("strength of each cut (degrees): below 90 how sharply the motion turns at a slowing, "
+                "90-180 a rest, by its length (180: the longest)"
                 if seg.method == "hcc+" else "strength of each cut: how sharply the motion turns there (degrees)")
     bottom.bar(cuts, seg.strengths, width=max(1.0, seg.frames / 400), color="C3", label=strength)
     if seg.method in ("hcc", "hcc+"):
         bottom.axhline(seg.settings.angle, color="C3", lw=0.8, ls="--",
-                       label=f"granularity: cuts weaker than {seg.settings.angle:g}° merge away")  # fmt: skip
+                       label=f"granularity: cuts weaker than {seg.settings.angle:g}° go")  # fmt: skip
     for ax in (top, middle, bottom):
         for c in cuts:
             ax.axvline(c, color="0.3", lw=0.6, alpha=0.5)

@@ -384,11 +384,15 @@ def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_
     monkeypatch.setattr(pose_features, "read_steps", lambda *a, **k: reads.append(1) or read(*a, **k))
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     assert len(reads) == 1
-    for merge_angle, min_length in ((60.0, 0.0), (120.0, 0.0), (60.0, 0.3)):
+    seen = {}
+    for merge_angle, min_length in ((0.0, 0.0), (60.0, 0.0), (120.0, 0.0), (180.0, 0.0), (60.0, 0.3)):
         fresh.mocapseg.merge_angle, fresh.mocapseg.min_length = merge_angle, min_length
         want = ext.core.segment(features, scene_fps(fresh), merge_angle=merge_angle, min_length=min_length)
-        assert sorted(m.frame for m in fresh.timeline_markers) == (want.boundaries + first).tolist()
-    assert len(reads) == 1  # every re-cut came from the cache
+        seen[merge_angle, min_length] = frames = sorted(m.frame for m in fresh.timeline_markers)
+        assert frames == (want.boundaries + first).tolist()
+    assert len(reads) == 1  # every re-cut came from the cache, from the finest end to the coarsest
+    scale = [set(seen[a, 0.0]) for a in (0.0, 60.0, 120.0, 180.0)]
+    assert all(coarse < fine for fine, coarse in itertools.pairwise(scale)) and scale[-1]  # the longest rest stays
     result = bpy.context.window_manager.mocapseg_result
     assert len(result.primitives) == want.boundaries.size + 1
     assert [p.start for p in result.primitives][1:] == (want.boundaries + first).tolist()

@@ -145,9 +145,9 @@ def test_its_levels_equal_the_literal_hcc_from_its_cues_at_every_threshold(name:
     Z = seg.trajectory
     assert len(Z) > 1000
     np.testing.assert_array_equal(seg.boundaries, oracle.hccplus_boundaries(Z, take.fps, seg.settings.threshold))
-    for angle in (10.0, 30.0, 45.0, 90.0, 120.0, 150.0, 180.0):
+    for degrees in (10.0, 30.0, 45.0, 90.0, 120.0, 150.0, 180.0):
         np.testing.assert_array_equal(
-            seg.at(merge_angle=angle).boundaries, oracle.hccplus_boundaries(Z, take.fps, threshold(angle))
+            seg.at(merge_angle=degrees).boundaries, oracle.hccplus_boundaries(Z, take.fps, threshold(degrees))
         )
 
 
@@ -176,7 +176,7 @@ def pauses(holds: list[int], seed: int = 0) -> np.ndarray:
     Z, _ = min_jerk_path(points, hold=0, noise=0.0)
     parts, t = [], 12
     frames = 60
-    for i, hold in enumerate([*holds, 0]):
+    for hold in [*holds, 0]:
         parts.append(Z[t : t + frames])
         parts.append(np.repeat(Z[t + frames - 1][None], hold, axis=0))
         t += frames

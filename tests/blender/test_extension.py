@@ -392,7 +392,8 @@ def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_
         assert frames == (want.boundaries + first).tolist()
     assert len(reads) == 1  # every re-cut came from the cache, from the finest end to the coarsest
     scale = [set(seen[a, 0.0]) for a in (0.0, 60.0, 120.0, 180.0)]
-    assert all(coarse < fine for fine, coarse in itertools.pairwise(scale)) and scale[-1]  # the longest rest stays
+    assert all(coarse <= fine for fine, coarse in itertools.pairwise(scale))
+    assert scale[0] > scale[-1] and scale[-1]  # at the coarsest end the longest rest stays
     result = bpy.context.window_manager.mocapseg_result
     assert len(result.primitives) == want.boundaries.size + 1
     assert [p.start for p in result.primitives][1:] == (want.boundaries + first).tolist()

@@ -103,18 +103,25 @@ def _close(mask: np.ndarray, gap: int) -> np.ndarray:
 
 
 def _ends(s: np.ndarray, a: int, b: int, before: int, after: int, edge: float) -> tuple[int, int]:
-    """Where the movement before the rest ``a..b`` ends and the one after it starts: the first row after the
-    earlier movement's peak, and the last row before the later one's, slower than ``edge`` x that peak.  The
-    movements span ``before..a-1`` and ``b+1..after-1``; the rest's own ends where there is none."""
+    """Where the movement before the rest ``a..b`` ends and the one after it starts, the movements spanning
+    ``before..a-1`` and ``b+1..after-1``: where the speed last falls below ``edge`` x the earlier movement's
+    peak on its way into the rest, and first rises above ``edge`` x the later one's on its way out (a dip
+    inside a movement is not its end).  The rest's own ends where there is no movement or no such row."""
     end, start = a, b
     if before < a:
-        peak = before + int(np.argmax(s[before:a]))
-        slow = np.flatnonzero(s[peak : b + 1] < edge * s[peak])
-        end = peak + int(slow[0]) if slow.size else a
+        low = edge * s[before:a].max()
+        fast = np.flatnonzero(s[before:a] >= low)  # never empty: the peak is one
+        end = before + int(fast[-1]) + 1
+        if end == a:  # the movement is still faster than that where the rest begins: it ends inside
+            slow = np.flatnonzero(s[a : b + 1] < low)
+            end = a + int(slow[0]) if slow.size else a
     if b + 1 < after:
-        peak = b + 1 + int(np.argmax(s[b + 1 : after]))
-        slow = np.flatnonzero(s[a : peak + 1] < edge * s[peak])
-        start = a + int(slow[-1]) if slow.size else b
+        low = edge * s[b + 1 : after].max()
+        fast = np.flatnonzero(s[b + 1 : after] >= low)
+        start = b + int(fast[0])
+        if start == b:
+            slow = np.flatnonzero(s[a : b + 1] < low)
+            start = a + int(slow[-1]) if slow.size else b
     return end, start
 
 

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from mocapseg import core
 from mocapseg.core import features, hcc, hccplus, lowpass
+from mocapseg.core.baselines import speed
 from mocapseg.core.settings import angle, threshold
 from mocapseg.dev import bvh, oracle
 from testdata import DATA
@@ -224,3 +225,16 @@ def test_the_paper_hcc_keeps_its_right_angle() -> None:
     seg = core.segment(Z, FPS, method="hcc")
     np.testing.assert_array_equal(seg.boundaries, hcc.boundaries(seg.trajectory, 1.0))
     assert seg.settings.angle == 90.0
+
+
+def test_a_resting_start_is_cut_where_the_motion_starts_not_at_a_later_dip() -> None:
+    # 131_03 stands still for 0.9 s, starts moving, slows at frame ~200 to below a tenth of the hop's peak
+    # speed that follows, then hops: the motion starts where the rest ends, not at that slowing
+    take = bvh.read(DATA / "131_03.bvh")
+    seg = core.segment(features.stack(take.bones()), take.fps)
+    s = speed(seg.trajectory)
+    resting = s < hccplus.REST * np.percentile(s, hccplus.MOVING_PERCENTILE)
+    moves = int(np.argmin(resting))  # the first row faster than the rest threshold
+    assert moves > 0.5 * take.fps
+    assert abs(seg.boundaries[0] - moves) <= 0.05 * take.fps
+    assert seg.strengths[0] > 90  # a rest

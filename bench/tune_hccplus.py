@@ -1,9 +1,10 @@
 """How HCC+'s constants were chosen, and what that choice scores on a person it was not chosen on.
 
-    .venvs/dev/bin/python bench/tune_hccplus.py     # also part of make bench (bench/results.md)
+    .venvs/dev/bin/python bench/tune_hccplus.py          # also part of make bench (bench/results.md)
+    .venvs/dev/bin/python bench/tune_hccplus.py --wide   # EDGE, DIP and STOP searched too
 
-The constants (``core.hccplus``: REST, EDGE, PAUSE_S, DIP, STOP, and the
-default merge angle) are chosen on two things at once: the real labels of
+HCC+'s rest threshold (``core.hccplus.REST``), its pause (``PAUSE_S``) and
+the default merge angle are chosen on two things at once: the real labels of
 the two people in bench/data (bench/labels.py, rotation-like features) and
 the synthetic tuning seeds (bench/synthetic.py, ``TUNE_SEEDS``, never scored).
 Of the grid points that score at least ``FLOOR`` and at least every other
@@ -20,10 +21,16 @@ person (with the tuning seeds) is scored on this one.  That is what the
 choice is worth on a person it has not seen, the figure to expect on a new
 person; leaving one recording out (the second view) lets a person's other
 recordings choose for them, and says more than a new person will see.
+``EDGE`` (a movement starts and ends at a tenth of its peak speed, the
+usual motor-control convention), ``DIP`` and ``STOP`` are fixed by what they
+mean: with them searched as well (``--wide``), one person's labels choose
+values that fit how that person was labelled, and the other person scores
+less.
 """
 
 from __future__ import annotations
 
+import argparse
 import itertools
 
 import labels
@@ -38,18 +45,22 @@ from mocapseg.dev import evaluate
 
 #: the lowest F1 a grid point may score in any synthetic regime
 FLOOR = 0.90
+#: what is chosen on data: how slow a rest is, how long a pause is, and the default granularity.  ``edge``
+#: (a movement ends at a tenth of its peak, the motor-control convention), ``dip`` and ``stop`` are fixed
 GRID = {
     "rest": (0.115, 0.145, 0.175),
-    "edge": (0.08, 0.1, 0.13, 0.16),
+    "edge": (0.1,),
     "pause": (0.35, 0.4, 0.45, 0.5, 0.55),
-    "dip": (0.3, 0.4, 0.5),
-    "stop": (0.5, 0.6, 0.7),
+    "dip": (0.3,),
+    "stop": (0.5,),
     "merge_angle": (30.0, 45.0, 60.0),
 }
+#: ``--wide``: the fixed constants searched too, to show what one person's labels do with that freedom
+WIDE = {**GRID, "edge": (0.08, 0.1, 0.13, 0.16), "dip": (0.3, 0.4, 0.5), "stop": (0.5, 0.6, 0.7)}
 
 
-def points() -> list[dict[str, float]]:
-    return [dict(zip(GRID, values)) for values in itertools.product(*GRID.values())]
+def points(grid: dict[str, tuple[float, ...]] = GRID) -> list[dict[str, float]]:
+    return [dict(zip(grid, values)) for values in itertools.product(*grid.values())]
 
 
 #: HCC+'s levels per (trajectory, constants): the grid points that differ only in merge angle share them
@@ -126,12 +137,12 @@ def validate(recordings, cuts, short, worst, grid) -> list[str]:
     return lines
 
 
-def report() -> str:
+def report(wide: bool = False) -> str:
     """Both rules' validation, as Markdown."""
     recordings = labels.load()
     label_Z = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
     takes = run.synthetic_takes(synthetic.TUNE_SEEDS)
-    grid = points()
+    grid = points(WIDE if wide else GRID)
     cuts = [[cut(Z, labels.FPS, p) for Z in label_Z] for p in grid]
     out = []
     others = best_others(takes)
@@ -144,7 +155,9 @@ def report() -> str:
 
 
 def main() -> None:
-    print(report())
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--wide", action="store_true", help="also search edge, dip and stop (about 3 minutes)")
+    print(report(ap.parse_args().wide))
 
 
 if __name__ == "__main__":

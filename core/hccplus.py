@@ -19,7 +19,7 @@ it from primitives bounded by cues read off the reduced trajectory's speed:
   where it slows to ``edge`` of its own peak.  When the body is
   between the two movements for ``pause`` seconds or more, the rest is a
   primitive of its own, cut at both ends and never inside, as people label
-  a pause; a shorter rest is cut once, where the body is slowest.  A take's
+  a pause; a shorter rest is cut once, in the middle between the two.  A take's
   own resting start or end that long is cut where the motion starts or
   ends.
 - **dips**: local minima of the speed outside rests that fall at least
@@ -58,7 +58,7 @@ from .settings import DEFAULT_MERGE_ANGLE
 from .settings import threshold as _threshold
 
 #: a row rests below this share of the take's typical moving speed (its 90th percentile)
-REST = 0.175
+REST = 0.115
 #: a movement ends and starts where its speed is this share of its own peak
 EDGE = 0.1
 #: a rest whose movements end and start this many seconds apart (or more) is a pause: cut at both ends.  A hold
@@ -125,15 +125,6 @@ def _ends(s: np.ndarray, a: int, b: int, before: int, after: int, edge: float) -
     return end, start
 
 
-def _slowest(s: np.ndarray, a: int, b: int, below: float) -> int:
-    """The middle of the slowest part of the rest ``a..b`` (slower than ``below``): the run around its slowest
-    row within a quarter of the way from its speed to ``below``, so noise in a flat hold does not pull the cut
-    to one end."""
-    low = int(np.argmin(s[a : b + 1]))
-    slow = s[a : b + 1] <= s[a + low] + 0.25 * (below - s[a + low])
-    return next(a + (p + q) // 2 for p, q in runs(slow) if p <= low <= q)
-
-
 def cues(
     Z: np.ndarray, fps: float, *, rest: float = REST, edge: float = EDGE, pause: float = PAUSE_S,
     gap: float = GAP_S, dip: float = DIP, stop: float = STOP,
@@ -163,10 +154,10 @@ def cues(
                 cut[start if a == 0 else end] = length
         elif long:
             cut[end] = cut[start] = length
-        elif length >= short:
-            cut[_slowest(s, a, b, resting_below)] = length
+        elif length >= short:  # in the middle, between where one movement ends and the next starts
+            cut[(end + start) // 2 if start >= end else (a + b) // 2] = length
         else:  # too brief to be a stop: a dip like any other
-            brief.append(_slowest(s, a, b, resting_below))
+            brief.append(a + int(np.argmin(s[a : b + 1])))
     minima, props = signal.find_peaks(-s, prominence=0)
     prominence = props["prominences"]
     depth = prominence / np.maximum(s[minima] + prominence, np.finfo(float).tiny)

@@ -370,9 +370,10 @@ full method) and on the synthetic evaluation seeds.
 
 ## How HCC+'s constants were chosen
 
-`bench/tune_hccplus.py`: a grid over `rest`, `edge`, `pause`, `dip`, `stop` and the merge angle; of the
-points that meet the rule on the synthetic tuning seeds, the one whose worse person scores best wins.
-Leave one person out: chosen on one person, scored on the other:
+`bench/tune_hccplus.py`: a grid over `rest`, `pause` and the merge angle (`edge`, `dip` and `stop` fixed by
+what they mean; `--wide` searches them too); of the points that meet the rule on the synthetic tuning
+seeds, the one whose worse person scores best wins. Leave one person out: chosen on one person, scored
+on the other:
 
 {tuning_text}
 ## Real takes without labels

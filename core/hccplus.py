@@ -73,7 +73,7 @@ STOP = 0.5
 #: the percentile of the speed taken as the take's typical moving speed
 MOVING_PERCENTILE = 90.0
 #: the body rests below this speed (feature units per second) whatever the take's own speeds: sensor noise
-#: in a take that mostly holds still is not motion.  Real takes rest at 0.2 or more (bench/still.py)
+#: in a take that mostly holds still is not motion.  Real takes rest at 0.13 or more (bench/still.py)
 REST_FLOOR = 0.1
 
 

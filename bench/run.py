@@ -18,6 +18,7 @@ Writes bench/results.md, bench/f1.png and bench/time.png, and prints the tables.
 from __future__ import annotations
 
 import argparse
+import math
 import time
 from pathlib import Path
 
@@ -160,15 +161,16 @@ def regime_table(takes) -> str:
 #: HCC+ with one cue taken away at a time (its constants, set so the cue never fires); merge angle in degrees
 ABLATION = {
     "HCC (the paper)": None,
-    "rests only (no dips)": ({"dip": 2.0, "stop": 2.0}, 60.0),
-    "dips only (no rests)": ({"rest": 0.0}, 60.0),
-    "rests cut once, never at both ends": ({"pause": 1e9}, 60.0),
-    "movements end where the take's rest threshold says, not at a tenth of their own peak": ({"edge": 0.0}, 60.0),
-    "deep dips merged like any other (no stops)": ({"stop": 2.0}, 60.0),
+    "rests only (no dips)": ({"dip": 2.0, "stop": 2.0}, 30.0),
+    "dips only (no rests)": ({"rest": 0.0}, 30.0),
+    "rests cut once, never at both ends": ({"pause": 1e9}, 30.0),
+    "movements end where the take's rest threshold says, not at a tenth of their own peak": ({"edge": 0.0}, 30.0),
+    "deep dips merged like any other (no stops)": ({"stop": 2.0}, 30.0),
+    "shallow dips kept in a take that mostly stops": ({"stops_per_slowing": math.inf}, 30.0),
     "no hierarchy (every dip kept)": ({}, 0.0),
-    "HCC+ at 45 degrees": ({}, 45.0),
+    "HCC+ at 60 degrees": ({}, 60.0),
     "HCC+ at the paper's 90 degrees (no dips)": ({}, 90.0),
-    "HCC+ (60 degrees)": ({}, 60.0),
+    "HCC+ (30 degrees)": ({}, 30.0),
 }
 
 

@@ -26,6 +26,9 @@ it from primitives bounded by cues read off the reduced trajectory's speed:
   ``dip`` of the way from the lower neighbouring peak to zero: one movement
   handing over to the next without stopping.  A dip that falls ``stop`` of
   the way or more is a stop in all but name: the hierarchy never merges it.
+  In a take that stops between its movements at least as often as it only
+  slows (``stops_per_slowing``), the shallower dips are left out: there a slowing that does not
+  come near a stop is a hand slowing within one movement.
 - **the hierarchy**: HCC then merges neighbouring primitives from those
   starting clusters exactly as the paper does, while they turn by at most
   the merge angle.  A dip is removed when the movements on either side go
@@ -70,6 +73,9 @@ GAP_S = 0.1
 DIP = 0.3
 #: ... and is never merged when it falls this share of the way or more: a stop in all but name
 STOP = 0.5
+#: a take with at least this many rests between its movements per slowing that does not stop mostly stops:
+#: its shallower dips are left out
+STOPS_PER_SLOWING = 1.0
 #: the percentile of the speed taken as the take's typical moving speed
 MOVING_PERCENTILE = 90.0
 #: the body rests below this speed (feature units per second) whatever the take's own speeds: sensor noise
@@ -127,7 +133,7 @@ def _ends(s: np.ndarray, a: int, b: int, before: int, after: int, edge: float) -
 
 def cues(
     Z: np.ndarray, fps: float, *, rest: float = REST, edge: float = EDGE, pause: float = PAUSE_S,
-    gap: float = GAP_S, dip: float = DIP, stop: float = STOP,
+    gap: float = GAP_S, dip: float = DIP, stop: float = STOP, stops_per_slowing: float = STOPS_PER_SLOWING,
 ) -> Cues:  # fmt: skip
     """The rests, stops and dips of a reduced trajectory ``Z`` at ``fps`` (see the module's docstring)."""
     s = speed(Z)
@@ -142,6 +148,7 @@ def cues(
     resting = _close(s < resting_below, short)
     cut: dict[int, int] = {}  # row -> the length of its rest
     brief = []
+    stopped = 0  # rests between two movements
     spans = runs(resting)
     for i, (a, b) in enumerate(spans):
         before = spans[i - 1][1] + 1 if i else 0
@@ -154,8 +161,10 @@ def cues(
                 cut[start if a == 0 else end] = length
         elif long:
             cut[end] = cut[start] = length
+            stopped += 1
         elif length >= short:  # in the middle, between where one movement ends and the next starts
             cut[(end + start) // 2 if start >= end else (a + b) // 2] = length
+            stopped += 1
         else:  # too brief to be a stop: a dip like any other
             brief.append(a + int(np.argmin(s[a : b + 1])))
     minima, props = signal.find_peaks(-s, prominence=0)
@@ -165,7 +174,12 @@ def cues(
     rows = np.array(sorted(r for r in cut if 0 < r < n - 1), dtype=np.int64)
     lengths = np.array([cut[r] for r in rows.tolist()], dtype=np.int64)
     stops = np.setdiff1d(minima[(depth >= stop) & outside], rows)
-    dips = np.setdiff1d(np.union1d(minima[(depth >= dip) & outside], brief), np.union1d(rows, stops))
+    slowings = minima[(depth >= dip) & (depth < stop) & outside]
+    if stopped >= stops_per_slowing * (len(stops) + len(slowings)):
+        # the take stops between its movements at least as often as it only slows: a slowing that does not
+        # come near a stop is then within one movement (a hand slowing within one reach), not between two
+        slowings = slowings[:0]
+    dips = np.setdiff1d(np.union1d(slowings, brief), np.union1d(rows, stops))
     return Cues(rows, lengths, stops.astype(np.int64), dips.astype(np.int64))
 
 

@@ -19,7 +19,7 @@ from .features import REPRESENTATIONS
 METHODS: tuple[str, ...] = ("hcc+", "hcc", "velocity", "curvature")
 #: each method's merge angle when none is given: the paper's right angle for HCC; for HCC+ the angle
 #: chosen with its constants (bench/tune_hccplus.py); the baselines have no hierarchy to merge
-DEFAULT_MERGE_ANGLE: dict[str, float] = {"hcc+": 60.0, "hcc": 90.0, "velocity": 90.0, "curvature": 90.0}
+DEFAULT_MERGE_ANGLE: dict[str, float] = {"hcc+": 30.0, "hcc": 90.0, "velocity": 90.0, "curvature": 90.0}
 
 
 def _param(default: Any, label: str, help: str, *, low: float | None = None, high: float | None = None,
@@ -51,7 +51,7 @@ class Settings:
         None, "Granularity (°)", "Cuts weaker than this go; smaller gives more cuts. Below 90: neighbouring "
         "primitives merge while they turn by at most this angle. HCC+ from 90 to 180: every slowing is gone and the "
         "rests go, shortest first, until only the take's longest is left. None: the method's own (HCC 90, the "
-        "paper; HCC+ 60). HCC and HCC+ only",
+        "paper; HCC+ 30). HCC and HCC+ only",
         low=0.0, high=180.0,
     )  # fmt: skip
     min_length: float = _param(

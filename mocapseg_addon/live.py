@@ -75,7 +75,7 @@ def recut(obj: bpy.types.Object | None, group: bpy.types.PropertyGroup, scene: b
 
 
 def method_changed(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    """Property update of the panel's Method: a new method starts from its own merge angle (HCC 90, HCC+ 60)."""
+    """Property update of the panel's Method: a new method starts from its own merge angle (HCC 90, HCC+ 30)."""
     group.merge_angle = core.settings.DEFAULT_MERGE_ANGLE[group.method]
 
 

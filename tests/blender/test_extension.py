@@ -142,7 +142,7 @@ def test_operator_parameters_override_the_panel(ext, fresh) -> None:
 
 def test_the_papers_hcc_from_the_panel_setting_with_its_own_angle(ext, fresh) -> None:
     obj = import_bvh("131_03.bvh")
-    assert (fresh.mocapseg.method, fresh.mocapseg.merge_angle) == ("hcc+", 60.0)
+    assert (fresh.mocapseg.method, fresh.mocapseg.merge_angle) == ("hcc+", 30.0)
     fresh.mocapseg.method = "hcc"
     assert fresh.mocapseg.merge_angle == 90.0  # the paper's right angle comes with the paper's method
     features, first = reference_features(ext, obj)

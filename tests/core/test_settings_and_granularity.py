@@ -29,7 +29,7 @@ def test_defaults_are_the_papers_but_the_method_and_its_angle() -> None:
     assert (s.method, s.cutoff_hz, s.filter_order, s.variance, s.merge_angle, s.min_length) == (
         "hcc+", 3.0, 5, 0.8, None, 0.0
     )
-    assert s.angle == 60.0
+    assert s.angle == 30.0
     paper = Settings(method="hcc")
     assert paper.angle == 90.0
     assert paper.threshold == 1.0  # exactly the paper's right angle, not 1 - cos(pi / 2) rounded

@@ -24,22 +24,24 @@ synthetic regimes):
   pieces (the velocity at rest points anywhere) and never where movements
   hand over at less than a right angle;
 - rests, a pause cut at both ends, a shorter rest once: cut once, rests
-  give 0.325 and 0.758 / 0.000.  Subject 1's labels mark both ends of a
+  give 0.355 and 0.758 / 0.000.  Subject 1's labels mark both ends of a
   pause, subject 2's often one boundary inside it;
 - each movement ending and starting at a tenth of its own peak speed, not
-  where the take's rest threshold says: 0.674 -> 0.652, 0.700 -> 0.734 /
-  0.863 -> 0.920;
+  where the take's rest threshold says: 0.722 -> 0.698, 0.700 -> 0.734 /
+  0.863 -> 0.929;
 - dips, the body slowing between two movements without stopping: the
-  co-articulated regimes (0.546 -> 0.935 in deep overlap) for 0.047 of
-  subject 1's F1, since a hand also slows within one labelled reach; deep
-  dips never merged: 0.825 -> 0.920 where movements turn by any angle;
-- the hierarchy over those primitives at 60 degrees merges the shallow dips
-  across which the movement goes on the same way: 0.634 -> 0.652 on subject 1.
+  co-articulated regimes (0.574 -> 0.935 in deep overlap); deep dips never
+  merged: 0.825 -> 0.929 where movements turn by any angle; the shallow ones
+  left out of a take that mostly stops: 0.641 -> 0.698 on subject 1, since a
+  hand also slows within one labelled reach;
+- the hierarchy over those primitives at 30 degrees merges the shallow dips
+  across which the movement goes on the same way: 0.694 -> 0.698 on subject
+  1, for 0.007 of the worst regime (0.936 -> 0.929).
 
 Every HCC+ cut has a strength on one scale (:mod:`.hccplus`): slowings below
 90 degrees, rests from 90 to 180 by their length, so one granularity goes
 from every primitive to the take's longest holds.  With its constants chosen
-on one person (bench/tune_hccplus.py) HCC+ scores 0.619 on subject 1 and
+on one person (bench/tune_hccplus.py) HCC+ scores 0.679 on subject 1 and
 0.734 on subject 2; it is first in every synthetic regime.
 """
 

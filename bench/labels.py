@@ -197,8 +197,7 @@ def cut(seg: core.Segmentation, choice: dict[str, float]) -> np.ndarray:
 def _choose(cuts: list[list[np.ndarray]], recordings: list[Recording], train: list[int], tolerance: int) -> int:
     """The grid point with the best pooled F1 on the ``train`` recordings."""
     chosen = [recordings[j] for j in train]
-    return int(np.argmax([pooled([c[g] for c in (cuts[j] for j in train)], chosen, tolerance)[2]
-                          for g in range(len(cuts[0]))]))  # fmt: skip
+    return int(np.argmax([pooled([cuts[j][g] for j in train], chosen, tolerance)[2] for g in range(len(cuts[0]))]))
 
 
 def cross_validated(segs: list[core.Segmentation], recordings: list[Recording], method: str, tolerance: int,
@@ -226,7 +225,7 @@ def per_person(segs, recordings, method: str, tolerance: int) -> list[str]:
     groups = people(recordings)
     held, chosen = cross_validated(segs, recordings, method, tolerance, list(groups.values()))
     rows = []
-    picked = "; ".join(f"for {p}: {_settings([chosen[rows[0]]])}" for p, rows in groups.items())
+    picked = "; ".join(f"for {p}: {_settings([chosen[members[0]]])}" for p, members in groups.items())
     for label, predictions, settings in (("defaults", [s.boundaries for s in segs], ""),
                                          ("chosen on the other person", held, f" ({picked})")):  # fmt: skip
         cells, scores = [], []

@@ -46,7 +46,8 @@ from mocapseg.dev import evaluate
 #: the lowest F1 a grid point may score in any synthetic regime
 FLOOR = 0.90
 #: what is chosen on data: how slow a rest is, how long a pause is, and the default granularity.  ``edge``
-#: (a movement ends at a tenth of its peak, the motor-control convention), ``dip`` and ``stop`` are fixed
+#: (a movement ends at a tenth of its peak, the motor-control convention), ``dip``, ``stop`` and
+#: ``stops_per_slowing`` (one rest per slowing) are fixed
 GRID = {
     "rest": (0.115, 0.145, 0.175),
     "edge": (0.1,),

@@ -16,19 +16,19 @@ it from primitives bounded by cues read off the reduced trajectory's speed:
   motor-control convention for a movement's onset and offset), so a fast
   and a slow movement are each read by their own speed, and a small movement
   whose slow start and end fall under the take's rest threshold still ends
-  where it slows to ``edge`` of its own peak.  When the body is
-  between the two movements for ``pause`` seconds or more, the rest is a
-  primitive of its own, cut at both ends and never inside, as people label
-  a pause; a shorter rest is cut once, in the middle between the two.  A take's
-  own resting start or end that long is cut where the motion starts or
-  ends.
+  where it slows to ``edge`` of its own peak.  When the body is between the
+  two movements for ``pause`` seconds or more, the rest is a primitive of
+  its own, cut at both ends and never inside, as people label a pause; a
+  shorter rest is cut once, in the middle between the two.  A take's own
+  resting start or end that long is cut where the motion starts or ends.
 - **dips**: local minima of the speed outside rests that fall at least
   ``dip`` of the way from the lower neighbouring peak to zero: one movement
   handing over to the next without stopping.  A dip that falls ``stop`` of
   the way or more is a stop in all but name: the hierarchy never merges it.
   In a take that stops between its movements at least as often as it only
-  slows (``stops_per_slowing``), the shallower dips are left out: there a slowing that does not
-  come near a stop is a hand slowing within one movement.
+  slows (``stops_per_slowing``), the shallower dips are left out: there a
+  slowing that does not come near a stop is a hand slowing within one
+  movement.
 - **the hierarchy**: HCC then merges neighbouring primitives from those
   starting clusters exactly as the paper does, while they turn by at most
   the merge angle.  A dip is removed when the movements on either side go
@@ -37,14 +37,16 @@ it from primitives bounded by cues read off the reduced trajectory's speed:
 Every cut has a strength on one scale, in degrees, and a granularity of g
 keeps the cuts stronger than g (:func:`levels`): below 90, a dip's strength
 is the angle above which the hierarchy keeps it (a slowing that turns less
-merges first), and every dip is gone at 90, the deep ones too; from 90 to 180 the rests go,
-shortest first: a rest's strength is 90 + 90 x its length over the take's
-longest rest, and the longest (180) is never removed.  So the slider goes from
-every primitive at 0 to only the take's longest holds at 180.
+merges first), and every dip is gone at 90, the deep ones too; from 90 to
+180 the rests go, shortest first: a rest's strength is 90 + 90 x its length
+over the take's longest rest, and the longest (180) is never removed.  So
+the slider goes from every primitive at 0 to only the take's longest holds
+at 180.
 
-The constants and the 45-degree default were chosen by leave-one-person-out
-cross-validation on the real labels of two people together with the
-synthetic tuning seeds (bench/tune_hccplus.py); what each cue adds is in
+``REST``, ``PAUSE_S`` and the 30-degree default were chosen by the worse of
+two labelled people together with the synthetic tuning seeds, and scored
+leaving one person out (bench/tune_hccplus.py); ``EDGE``, ``DIP``, ``STOP``
+and ``STOPS_PER_SLOWING`` are fixed by what they mean; what each cue adds is in
 :mod:`core`'s docstring and the README's ablation.
 """
 

@@ -20,7 +20,8 @@ FPS = 60.0
 
 
 def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=12) -> tuple[np.ndarray, list[int]]:
-    """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between two strokes.
+    """Strokes between ``points`` (minimum-jerk), with ``hold`` frames of rest between two strokes (one number
+    for every junction, or one per junction).
 
     ``lead`` frames of rest at both ends (0.2 s by default, too short
     to be cut) keep the filter's edge ringing out of the strokes.  The truth:
@@ -29,14 +30,15 @@ def min_jerk_path(points, frames=60, hold=0, noise=0.0, seed=0, lead=12) -> tupl
     s = np.linspace(0, 1, frames, endpoint=False)
     tau = 10 * s**3 - 15 * s**4 + 6 * s**5
     points = np.asarray(points, dtype=float)
+    holds = [hold] * (len(points) - 2) if np.isscalar(hold) else list(hold)
     parts, truth, t = [np.repeat(points[:1], lead, axis=0)], [], lead
     for i, (p0, p1) in enumerate(itertools.pairwise(points)):
         parts.append(p0 + tau[:, None] * (p1 - p0))
         t += frames
-        if hold and i < len(points) - 2:
-            parts.append(np.repeat(p1[None], hold, axis=0))
-            truth.append(t + hold // 2)
-            t += hold
+        if i < len(holds) and holds[i]:
+            parts.append(np.repeat(p1[None], holds[i], axis=0))
+            truth.append(t + holds[i] // 2)
+            t += holds[i]
         else:
             truth.append(t)
     parts.append(np.repeat(points[-1:], lead, axis=0))
@@ -170,20 +172,11 @@ def test_a_small_movement_ends_where_it_slows_to_a_tenth_of_its_own_peak() -> No
 
 def pauses(holds: list[int], seed: int = 0) -> np.ndarray:
     """Strokes turning by 90 degrees with these holds (frames) between them, lightly noisy."""
-    points = [(0, 0, 0)]
+    points = [(0, 0)]
     for i in range(len(holds) + 1):
-        x, y, z = points[-1]
-        points.append((x + (i % 2 == 0), y + (i % 2 == 1), z))
-    Z, _ = min_jerk_path(points, hold=0, noise=0.0)
-    parts, t = [], 12
-    frames = 60
-    for hold in [*holds, 0]:
-        parts.append(Z[t : t + frames])
-        parts.append(np.repeat(Z[t + frames - 1][None], hold, axis=0))
-        t += frames
-    path = np.concatenate([np.repeat(Z[:1], 12, axis=0), *parts, np.repeat(Z[-1:], 12, axis=0)])
-    path = path + np.random.default_rng(seed).normal(scale=1e-4, size=path.shape)
-    return lowpass.lowpass(path, FPS, 3.0, 5)
+        x, y = points[-1]
+        points.append((x + (i % 2 == 0), y + (i % 2 == 1)))
+    return min_jerk_path(points, hold=holds, noise=1e-4, seed=seed)[0]
 
 
 def test_every_cut_has_a_finite_strength_a_rest_by_its_length_a_slowing_below_every_rest() -> None:

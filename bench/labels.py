@@ -49,6 +49,7 @@ class Recording:
     markers: dict[str, np.ndarray]  # name -> frames x 3 (metres), occlusions interpolated
     edges: np.ndarray  # every labelled start and end, as rows of the cropped take
     frames: int
+    labelled: tuple[tuple[int, int, str], ...] = ()  # (start, end, label) of every labelled segment, as rows
 
     def reference(self, tolerance: int) -> np.ndarray:
         """The boundaries to find: the labelled edges, without those within ``tolerance`` of either end."""
@@ -97,7 +98,8 @@ def load() -> list[Recording]:
         last = max(s["end index"] for s in whole)
         rows = np.flatnonzero((frame >= first) & (frame <= last))
         edges = np.unique([s[k] for s in whole for k in ("start index", "end index")]) - first
-        out.append(Recording(tsv.stem, {k: v[rows] for k, v in markers.items()}, edges, len(rows)))
+        labelled = tuple((s["start index"] - first, s["end index"] - first, s["label"]) for s in whole)
+        out.append(Recording(tsv.stem, {k: v[rows] for k, v in markers.items()}, edges, len(rows), labelled))
     return out
 
 

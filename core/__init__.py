@@ -12,7 +12,9 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.hccplus`   HCC+, the paper's hierarchy over where the body rests or slows (the default)
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.settings`  every parameter, its default and range, once
-- :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity after the fact
+- :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity and level after the fact
+- :mod:`.kinds`     which primitives look alike; :func:`group` does it across takes
+- :mod:`.repetitions` where each repetition of a repeated pattern of kinds starts, and which are loops
 
 The default method is HCC+ (``method="hcc+"``); ``method="hcc"`` is the
 paper, exact.  What each of HCC+'s cues contributes, measured by switching
@@ -45,7 +47,8 @@ on one person (bench/tune_hccplus.py) HCC+ scores 0.679 on subject 1 and
 0.734 on subject 2; it is first in every synthetic regime.
 """
 
-from . import baselines, cosine, features, hcc, hccplus, lowpass, pca
+from . import baselines, cosine, features, hcc, hccplus, kinds, lowpass, pca, repetitions
+from .grouping import group
 from .pipeline import Segmentation, segment
 from .settings import METHODS, Settings
 
@@ -56,9 +59,12 @@ __all__ = [
     "baselines",
     "cosine",
     "features",
+    "group",
     "hcc",
     "hccplus",
+    "kinds",
     "lowpass",
     "pca",
+    "repetitions",
     "segment",
 ]

@@ -14,6 +14,8 @@ class Reduction:
     Z: np.ndarray
     components: int
     explained: float
+    #: the components kept (components x dims): ``Z`` is the centred rows times its transpose
+    axes: np.ndarray | None = None
 
 
 def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
@@ -31,10 +33,10 @@ def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     _, power, Vt = np.linalg.svd(centred.T @ centred, hermitian=True)
     total = power.sum()
     if total <= 1e-300:
-        return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0)
+        return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0, np.zeros((1, X.shape[1])))
     share = np.cumsum(power) / total
     # the tolerance keeps exact shares (e.g. 0.8 of two equal components) from
     # being missed through rounding
     k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
     # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC
-    return Reduction(np.ascontiguousarray((Vt[:k] @ centred.T).T), k, float(share[k - 1]))
+    return Reduction(np.ascontiguousarray((Vt[:k] @ centred.T).T), k, float(share[k - 1]), Vt[:k])

@@ -10,7 +10,7 @@ from typing import Any
 
 import numpy as np
 
-from . import baselines, hcc, hccplus
+from . import baselines, hcc, hccplus, kinds, repetitions
 from .checks import as_trajectory, check_fps
 from .cosine import adjacent
 from .lowpass import lowpass
@@ -42,10 +42,25 @@ class Segmentation:
     #: HCC's or HCC+'s level of every row (cosine distance, see :func:`core.hcc.levels`); None for the baselines
     levels: np.ndarray | None = field(default=None, repr=False)
     first_frame: int = 0
+    #: the principal components the trajectory is in (components x feature columns), for kinds across takes
+    basis: np.ndarray | None = field(default=None, repr=False)
+    #: per segment: its kind (segments that look alike share one; at the repetition level, segments holding
+    #: the same sequence of primitive kinds), see :mod:`core.kinds`
+    kinds: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
+    #: per segment: the bout of repetitions it is (or, at the primitive level, lies in) part of; -1: none
+    bouts: np.ndarray = field(default_factory=lambda: np.full(1, -1))
+    #: per segment: the number (from 1) of the repetition it is or lies in, within its bout; 0: none
+    repetitions: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
+    #: per segment: whether the repetition it is (or lies in) is a loop, its last pose back at its first
+    loops: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=bool))
 
     @property
     def method(self) -> str:
         return self.settings.method
+
+    @property
+    def level(self) -> str:
+        return self.settings.level
 
     @property
     def boundary_frames(self) -> np.ndarray:
@@ -64,19 +79,23 @@ class Segmentation:
         return [(a + self.first_frame, b + self.first_frame) for a, b in self.segments]
 
     def at(self, **changes: Any) -> Segmentation:
-        """The same take at another ``merge_angle`` or ``min_length``, without filtering or PCA again.
+        """The same take at another ``merge_angle``, ``min_length`` or ``level``, without filtering or PCA
+        again.
 
         HCC and HCC+ read their cached levels (no clustering at all); the
         baselines run again on the cached trajectory.
         """
-        unknown = set(changes) - {"merge_angle", "min_length"}
+        unknown = set(changes) - {"merge_angle", "min_length", "level"}
         if unknown:
-            raise ValueError(f"only merge_angle and min_length can change after the fact, not {sorted(unknown)}")
+            raise ValueError(
+                f"only merge_angle, min_length and level can change after the fact, not {sorted(unknown)}"
+            )
         settings = self.settings.replace(**changes)
         start = time.perf_counter()
-        bounds, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
+        rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
+        cut = _structure(self.trajectory, settings.level, rows, strengths)
         timings = {**self.timings, "granularity": time.perf_counter() - start}
-        return dataclasses.replace(self, boundaries=bounds, strengths=strengths, settings=settings, timings=timings)
+        return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
 
 def _method(Z: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
@@ -150,6 +169,29 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
     return keep
 
 
+def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray) -> dict[str, np.ndarray]:
+    """The boundaries, strengths, kinds, bouts, repetition numbers and loops of a take at ``level``, from its
+    primitive boundaries ``rows`` and their ``strengths``."""
+    prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
+    kind = kinds.of(Z, prims)
+    found = repetitions.level(Z, prims, kind, strengths)
+    if level == "primitive":
+        spread = {k: np.repeat(v, found.count) for k, v in
+                  (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip
+        return {"boundaries": rows, "strengths": strengths, "kinds": kind, **spread}
+    patterns: dict[tuple[int, ...], int] = {}
+    held = [tuple(kind[f : f + c].tolist()) for f, c in zip(found.first.tolist(), found.count.tolist(), strict=True)]
+    pattern = np.array([patterns.setdefault(h, len(patterns)) for h in held], dtype=np.int64)
+    return {
+        "boundaries": found.boundaries,
+        "strengths": strengths[np.searchsorted(rows, found.boundaries)],
+        "kinds": pattern,
+        "bouts": found.bouts,
+        "repetitions": found.numbers,
+        "loops": found.loops,
+    }
+
+
 def segment(features: np.ndarray, fps: float, settings: Settings | None = None, **overrides: Any) -> Segmentation:
     """Segment a take given as feature rows (frames x dims) sampled at ``fps``.
 
@@ -167,18 +209,22 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     filtered = lowpass(X[:, moving] if moving.size else X[:, :1], fps, settings.cutoff_hz, settings.filter_order)
     t1 = time.perf_counter()
     reduction = reduce(filtered, settings.variance)
+    basis = np.zeros((reduction.components, X.shape[1]))
+    basis[:, moving if moving.size else [0]] = reduction.axes
     t2 = time.perf_counter()
-    bounds, strengths, levels = _cuts(reduction.Z, fps, settings, None)
+    rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
+    cut = _structure(reduction.Z, settings.level, rows, strengths)
+    t4 = time.perf_counter()
     return Segmentation(
-        boundaries=bounds,
-        strengths=strengths,
+        **cut,
         frames=X.shape[0],
         fps=fps,
         settings=settings,
         components=reduction.components,
         explained_variance=reduction.explained,
-        timings={"lowpass": t1 - t0, "pca": t2 - t1, settings.method: t3 - t2, "total": t3 - start},
+        timings={"lowpass": t1 - t0, "pca": t2 - t1, settings.method: t3 - t2, "kinds": t4 - t3, "total": t4 - start},
         trajectory=reduction.Z,
         levels=levels,
+        basis=basis,
     )

@@ -17,6 +17,8 @@ from .features import REPRESENTATIONS
 
 #: every accepted ``method`` name
 METHODS: tuple[str, ...] = ("hcc+", "hcc", "velocity", "curvature")
+#: where the cuts fall: between primitives, or where each repetition of a repeated pattern starts
+LEVELS: tuple[str, ...] = ("primitive", "repetition")
 #: each method's merge angle when none is given: the paper's right angle for HCC; for HCC+ the angle
 #: chosen with its constants (bench/tune_hccplus.py); the baselines have no hierarchy to merge
 DEFAULT_MERGE_ANGLE: dict[str, float] = {"hcc+": 30.0, "hcc": 90.0, "velocity": 90.0, "curvature": 90.0}
@@ -58,6 +60,13 @@ class Settings:
         0.0, "Minimum Length (s)", "While a primitive is shorter than this, its weaker end boundary is removed",
         low=0.0, high=60.0,
     )  # fmt: skip
+    level: str = _param(
+        "primitive",
+        "Cut At",
+        "primitive: a cut between every two primitives; repetition: a cut where each repetition of a repeated "
+        "pattern of primitive kinds starts and where the last one ends, and at the rests between other movements",
+        choices=LEVELS,
+    )
     representation: str = _param(
         "quaternion",
         "Features",

@@ -1,0 +1,378 @@
+"""The repetition level against repeated work with a known truth, walks' gait cycles, and kinds against people.
+
+    .venvs/dev/bin/python bench/repetitions.py        # prints the tables (part of make bench)
+
+Three benchmarks:
+
+- **Semi-synthetic repeated work** (:func:`generate`): real poses of every
+  skeleton in ``tests/data`` (quaternion features), joined into cycles of
+  1-4 minimum-jerk movements repeated 3-30 times, the tempo drifting by up
+  to +-20 % over a bout and the amplitude by +-10 % per repetition,
+  neighbouring movements overlapping by up to 30 %; bouts separated by
+  pauses or by a direct change of pattern, with non-repeated movements
+  between them, sensor noise, at 30, 60 and 120 fps.  A one-movement cycle
+  is a closed loop traced from rest to rest.  The truth: each repetition's
+  start and the last one's end, and both ends of every non-repeated
+  movement (they lie between pauses).  Scored by one-to-one F1 at 1/3 s and
+  at a quarter of the take's median repetition (at least 0.1 s, at most
+  1/3 s), strictly, and phase-free: each bout's cuts may move by one
+  constant offset of up to half a repetition (which point of a cycle starts
+  it is a convention).  "Count exact": the share of bouts whose number of
+  repetitions is found exactly.
+- **Gait cycles of real walks** (:func:`gait`): the truth is where the same
+  foot comes down (forward kinematics of the BVH, the foot's height minima
+  while it is slow), which the method never sees.
+- **Kinds against people** (:func:`kinds_table`): the adjusted Rand index
+  between :func:`core.group`'s kinds and the labels' names on the
+  pick-and-place recordings (bench/labels.py), for the people's own
+  segments, pooled over one person's takes and over both, beside k-means on
+  each segment's start pose, end pose and direction given the true number
+  of kinds.
+
+Baselines are scored the same way: every primitive-level method's cuts read
+as repetition cuts, and a periodicity baseline (the period from the
+autocorrelation of the reduced trajectory, cuts one period apart at its
+slowest phase).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass
+
+import labels
+import numpy as np
+import synthetic
+from scipy import signal
+from scipy.cluster.vq import kmeans2
+
+from mocapseg import core
+from mocapseg.core import baselines
+from mocapseg.dev import evaluate
+
+#: seeds whose takes choose constants, and the seeds that are scored; never the same
+TUNE_SEEDS = tuple(range(100, 106))
+EVAL_SEEDS = tuple(range(6))
+PAUSE = (0.3, 1.5)  #: seconds of rest around non-repeated movements and between bouts
+
+
+@dataclass(frozen=True)
+class Regime:
+    name: str
+    description: str
+    movements: tuple[int, int] = (1, 4)  #: movements per cycle (inclusive)
+    duration: tuple[float, float] = (0.35, 0.9)  #: seconds per movement
+    fps: float = 60.0
+    noise: float = 0.002
+
+
+REGIMES = (
+    Regime("mixed", "cycles of 1-4 movements"),
+    Regime("strokes", "two-movement cycles (down and back)", movements=(2, 2)),
+    Regime("loops", "one-movement cycles (a closed loop from rest to rest)", movements=(1, 1)),
+    Regime("long cycles", "cycles of 3-4 movements", movements=(3, 4)),
+    Regime("fast", "movements of 0.15-0.3 s (about 2-3 beats per second)", duration=(0.15, 0.3)),
+    Regime("30 fps", "cycles of 1-4 movements at 30 fps", fps=30.0),
+    Regime("120 fps", "cycles of 1-4 movements at 120 fps", fps=120.0),
+    Regime("noisy", "cycles of 1-4 movements, noise x5", noise=0.01),
+)
+BY_NAME = {r.name: r for r in REGIMES}
+
+
+@dataclass(frozen=True)
+class Bout:
+    start: float  #: frame where the first repetition starts
+    end: float  #: frame where the last one ends
+    count: int
+    period: float  #: mean frames per repetition
+
+
+@dataclass(frozen=True)
+class RepeatedTake:
+    features: np.ndarray
+    fps: float
+    truth: np.ndarray  #: repetition starts, bout ends, both ends of non-repeated movements (frames)
+    bouts: tuple[Bout, ...]
+    skeleton: str
+
+
+class _Moves:
+    """Minimum-jerk movements summed into one trajectory: each a step plus two bulges that vanish at its ends."""
+
+    def __init__(self) -> None:
+        self.items: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
+
+    def add(self, start: float, duration: float, step: np.ndarray, bulge: np.ndarray, loop: np.ndarray) -> None:
+        self.items.append((start, duration, step, bulge, loop))
+
+    def trajectory(self, first: np.ndarray, n: int) -> np.ndarray:
+        X = np.tile(first, (n, 1))
+        for start, duration, step, bulge, loop in self.items:
+            t = np.arange(n, dtype=np.float64)[:, None]
+            m = synthetic.min_jerk((t - start) / duration)
+            X += step * m + bulge * np.sin(np.pi * m) + loop * np.sin(2 * np.pi * m)
+        return X
+
+
+def _cycle_poses(rng: np.random.Generator, pool: np.ndarray, start: np.ndarray, m: int) -> list[np.ndarray]:
+    poses, step = [start], None
+    for _ in range(m - 1):
+        nxt, _ = synthetic._next_pose(rng, pool, poses[-1], step, (60.0, 180.0))
+        step = nxt - poses[-1]
+        poses.append(nxt)
+    return poses
+
+
+def _perpendicular(rng: np.random.Generator, step: np.ndarray, size: float) -> np.ndarray:
+    r = rng.normal(size=step.shape)
+    if np.linalg.norm(step) > 0:
+        u = step / np.linalg.norm(step)
+        r -= (r @ u) * u
+    return size * r / np.linalg.norm(r)
+
+
+def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> RepeatedTake:
+    """One take of about ``seconds`` of repeated work (see the module's docstring)."""
+    regime = BY_NAME[regime] if isinstance(regime, str) else regime
+    rng = np.random.default_rng(seed)
+    skeleton = list(synthetic.SKELETONS)[seed % len(synthetic.SKELETONS)]
+    pool = synthetic.pose_pool(skeleton)
+    typical = synthetic._typical_step(pool)
+    fps = regime.fps
+    moves = _Moves()
+    first = pose = pool[rng.integers(len(pool))]
+    t = rng.uniform(*PAUSE) * fps
+    truth: list[float] = []
+    bouts: list[Bout] = []
+    end = seconds * fps
+    direct = False  # the previous bout ended without a pause
+    while t < end:
+        if rng.uniform() < 0.3 and not direct:  # one to three movements that do not repeat, between pauses
+            for _ in range(int(rng.integers(1, 4))):
+                target, _ = synthetic._next_pose(rng, pool, pose, None, (0.0, 180.0))
+                d = rng.uniform(0.5, 1.2) * fps
+                moves.add(t, d, target - pose, _perpendicular(rng, target - pose, 0.2 * typical), 0 * pose)
+                truth += [t, t + d]
+                pose = target
+                t += d + rng.uniform(*PAUSE) * fps
+            continue
+        m = int(rng.integers(regime.movements[0], regime.movements[1] + 1))
+        count = int(rng.integers(3, 31))
+        keys = _cycle_poses(rng, pool, pose, m)
+        base = rng.uniform(*regime.duration, size=m) * fps
+        overlap = rng.uniform(0.0, 0.3)
+        bulges = [_perpendicular(rng, keys[(j + 1) % m] - keys[j], 0.15 * typical) for j in range(m)]
+        loop = _perpendicular(rng, bulges[0], 0.3 * typical) if m == 1 else 0 * pose
+        if m == 1:
+            bulges[0] = _perpendicular(rng, loop, 0.5 * typical)
+        phase, rate = rng.uniform(0, 2 * np.pi), rng.uniform(0.5, 2.0)
+        start, junction = t, 0.0
+        for k in range(count):
+            tempo = 1.0 + 0.2 * np.sin(phase + rate * 2 * np.pi * k / count)
+            amp = 1.0 + rng.uniform(-0.1, 0.1)
+            truth.append(t + junction)  # the middle of the overlap with the previous repetition
+            for j in range(m):
+                a, b = keys[j], keys[(j + 1) % m]
+                d = base[j] * tempo
+                moves.add(t, d, amp * (b - a) if m > 1 else 0 * pose, amp * bulges[j], amp * loop)
+                last_end = t + d
+                junction = d * overlap / 2
+                t += d * (1.0 - overlap)
+        bouts.append(Bout(start, last_end, count, (last_end - start) / count))
+        truth.append(last_end)
+        # the amplitude changes leave the pose where the cycle started; the next movement starts from there
+        direct = rng.uniform() < 0.4
+        t = last_end + (0.0 if direct else rng.uniform(*PAUSE) * fps)
+    n = int(np.ceil(t + rng.uniform(*PAUSE) * fps))
+    X = moves.trajectory(first, n) + rng.normal(scale=regime.noise, size=(n, len(first)))
+    truth_rows = np.unique(np.round(truth).astype(np.int64))
+    return RepeatedTake(X, fps, truth_rows[(truth_rows > 0) & (truth_rows < n - 1)], tuple(bouts), skeleton)
+
+
+def tolerance(take: RepeatedTake) -> float:
+    """A quarter of the take's median repetition, at least 0.1 s and at most 1/3 s, in frames."""
+    period = float(np.median([b.period for b in take.bouts])) if take.bouts else take.fps
+    return float(np.clip(period / 4, 0.1 * take.fps, take.fps / 3))
+
+
+def phase_free(found: np.ndarray, take: RepeatedTake, tol: float) -> np.ndarray:
+    """``found`` with the cuts inside each bout moved by the one offset (up to half a repetition) that
+    matches most of that bout's truth."""
+    out = np.asarray(found, dtype=float).copy()
+    for b in take.bouts:
+        inside = (out > b.start + tol) & (out < b.end - tol)
+        if not inside.any():
+            continue
+        ref = take.truth[(take.truth > b.start + tol) & (take.truth < b.end - tol)]
+        best, shift = -1, 0.0
+        for offset in np.arange(-b.period / 2, b.period / 2 + 1):
+            hit = evaluate.match(out[inside] + offset, ref, tol).matched
+            if hit > best:
+                best, shift = hit, offset
+        out[inside] += shift
+    return out
+
+
+def counts_exact(seg: core.Segmentation, take: RepeatedTake) -> list[bool]:
+    """Per truth bout: whether the repetitions found inside it (by their middles) are as many."""
+    middles = np.array([(a + b) / 2 for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n])
+    return [int(((middles > b.start) & (middles < b.end)).sum()) == b.count for b in take.bouts]
+
+
+def periodic_cuts(Z: np.ndarray, fps: float) -> np.ndarray:
+    """The periodicity baseline: the period is the highest autocorrelation peak of the centred reduced
+    trajectory between 0.2 and 5 s; cuts fall one period apart at the phase where the speed is lowest on
+    average, each moved to the slowest row within a quarter period."""
+    Y = Z - Z.mean(axis=0)
+    n = len(Y)
+    spectrum = np.fft.rfft(Y, 2 * n, axis=0)
+    ac = np.fft.irfft((spectrum * spectrum.conj()).real.sum(axis=1))[:n]
+    lo, hi = int(0.2 * fps), min(int(5 * fps), n // 2)
+    if hi <= lo + 2:
+        return np.empty(0, dtype=np.int64)
+    peaks, _ = signal.find_peaks(ac[lo:hi])
+    if peaks.size == 0:
+        return np.empty(0, dtype=np.int64)
+    period = lo + int(peaks[np.argmax(ac[lo:hi][peaks])])
+    s = baselines.speed(Z)
+    phase = int(np.argmin([s[p::period].mean() for p in range(period)]))
+    cuts, w = [], max(1, period // 4)
+    for c in range(phase, n, period):
+        a, b = max(0, c - w), min(n, c + w + 1)
+        cuts.append(a + int(np.argmin(s[a:b])))
+    return np.unique(np.array(cuts, dtype=np.int64))
+
+
+METHODS = ("hcc+ repetitions", "hcc+", "hcc", "velocity", "curvature", "periodicity")
+
+
+def cuts(method: str, X: np.ndarray, fps: float) -> tuple[np.ndarray, core.Segmentation]:
+    """A method's cuts on a take (the periodicity baseline reads the default segmentation's trajectory)."""
+    if method == "hcc+ repetitions":
+        seg = core.segment(X, fps, level="repetition")
+        return seg.boundaries, seg
+    if method == "periodicity":
+        seg = core.segment(X, fps)
+        return periodic_cuts(seg.trajectory, fps), seg
+    seg = core.segment(X, fps, method=method)
+    return seg.boundaries, seg
+
+
+def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
+    """Pooled F1 (strict and phase-free, at the quarter-repetition tolerance; phase-free at 1/3 s) and the
+    share of bouts counted exactly."""
+    hits = {"strict": [0, 0, 0], "free": [0, 0, 0], "third": [0, 0, 0]}
+    exact: list[bool] = []
+    for take in takes:
+        found, seg = cuts(method, take.features, take.fps)
+        tol = tolerance(take)
+        for key, pred, t in (("strict", found, tol), ("free", phase_free(found, take, tol), tol),
+                             ("third", phase_free(found, take, take.fps / 3), take.fps / 3)):  # fmt: skip
+            m = evaluate.match(pred, take.truth, t)
+            hits[key][0] += m.matched
+            hits[key][1] += m.predicted
+            hits[key][2] += m.reference
+        if method == "hcc+ repetitions":
+            exact += counts_exact(seg, take)
+    out = {k: 2 * tp / (p + r) if p + r else 1.0 for k, (tp, p, r) in hits.items()}
+    out["exact"] = float(np.mean(exact)) if exact else float("nan")
+    return out
+
+
+def synthetic_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
+    rows = ["| regime | " + " | ".join(METHODS) + " | count exact |", "|---|" + "---:|" * (len(METHODS) + 1)]
+    for regime in REGIMES:
+        takes = [generate(regime, s) for s in seeds]
+        scores = {m: score(m, takes) for m in METHODS}
+        cells = [f"{scores[m]['free']:.3f}" for m in METHODS]
+        rows.append(f"| {regime.name} | " + " | ".join(cells) + f" | {scores[METHODS[0]]['exact']:.2f} |")
+    return "\n".join(rows)
+
+
+# --- kinds against people --------------------------------------------------------------------------
+
+
+def adjusted_rand(a: list, b: list) -> float:
+    """The adjusted Rand index of two labellings of the same items (Hubert and Arabie)."""
+    _, ia = np.unique(a, return_inverse=True)
+    _, ib = np.unique(b, return_inverse=True)
+    table = np.zeros((ia.max() + 1, ib.max() + 1))
+    np.add.at(table, (ia, ib), 1)
+
+    def pairs(x: np.ndarray) -> float:
+        return float((x * (x - 1) / 2).sum())
+
+    index, rows, cols, total = pairs(table), pairs(table.sum(1)), pairs(table.sum(0)), len(ia) * (len(ia) - 1) / 2
+    expected = rows * cols / total
+    best = (rows + cols) / 2
+    return (index - expected) / (best - expected) if best != expected else 1.0
+
+
+def _people_segments(recordings: list, segs: list[core.Segmentation]) -> list[tuple[np.ndarray, core.Segmentation]]:
+    """Each recording with a segmentation whose segments are the labelled ones (and the gaps between them)."""
+    out = []
+    for rec, seg in zip(recordings, segs, strict=True):
+        edges = np.array(sorted({e for a, b, _ in rec.labelled for e in (a, b)} - {0, rec.frames - 1}))
+        out.append(dataclasses.replace(seg, boundaries=edges, strengths=np.zeros(len(edges))))
+    return out
+
+
+def _named(rec, seg: core.Segmentation) -> list[int | None]:
+    """Per segment of ``seg``: the index of the labelled segment it is, or None (a gap)."""
+    where = {(a, b): i for i, (a, b, _) in enumerate(rec.labelled)}
+    return [where.get((a, b)) for a, b in seg.segments]
+
+
+def _kmeans(points: np.ndarray, k: int, seed: int = 0) -> np.ndarray:
+    best, score = None, np.inf
+    for r in range(10):
+        centres, labels = kmeans2(points, k, seed=seed + r, minit="++")
+        inertia = float(((points - centres[labels]) ** 2).sum())
+        if inertia < score:
+            best, score = labels, inertia
+    return best
+
+
+def kinds_scores(recordings: list, features: list[np.ndarray]) -> tuple[float, float]:
+    """ARI of :func:`core.group`'s kinds, and of the k-means baseline given the true number of kinds, over
+    the labelled segments of ``recordings`` pooled."""
+    segs = _people_segments(recordings, [core.segment(X, labels.FPS) for X in features])
+    found = core.group(list(zip(features, segs, strict=True)))
+    truth, ours, index = [], [], []
+    for rec, seg, k in zip(recordings, segs, found, strict=True):
+        for j, i in enumerate(_named(rec, seg)):
+            if i is not None:
+                truth.append(rec.labelled[i][2])
+                ours.append(int(k[j]))
+                index.append((len(index), j))
+    # the baseline: each labelled segment's start pose, end pose and direction in the same shared space
+    spaces = core.kinds.shared_space([(s.trajectory, s.basis) for s in segs], segs[0].settings.variance)
+    points = []
+    for rec, seg, Y in zip(recordings, segs, spaces, strict=True):
+        for j, i in enumerate(_named(rec, seg)):
+            if i is not None:
+                a, b = seg.segments[j]
+                d = Y[b] - Y[a]
+                points.append(np.concatenate([Y[a], Y[b], d / max(np.linalg.norm(d), 1e-12)]))
+    points = np.array(points)
+    points = (points - points.mean(0)) / np.maximum(points.std(0), 1e-12)
+    baseline = _kmeans(points, len(set(truth)))
+    return adjusted_rand(truth, ours), adjusted_rand(truth, baseline.tolist())
+
+
+def kinds_table() -> str:
+    """ARI per person and over both people, on the rotation-like features."""
+    recordings = labels.load()
+    feats = [labels.rotation_features(r.markers) for r in recordings]
+    rows = ["| takes | kinds found | ARI (core.group) | ARI (k-means, true k) |", "|---|---:|---:|---:|"]
+    groups = {**labels.people(recordings), "both people": list(range(len(recordings)))}
+    for name, idx in groups.items():
+        recs = [recordings[i] for i in idx]
+        ours, base = kinds_scores(recs, [feats[i] for i in idx])
+        rows.append(f"| {name} ({len(idx)} takes) | | {ours:.3f} | {base:.3f} |")
+    return "\n".join(rows)
+
+
+if __name__ == "__main__":
+    print(kinds_table())
+    print(synthetic_table())

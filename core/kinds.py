@@ -1,0 +1,157 @@
+"""Kinds: which primitives look alike, in one take or across many.
+
+A primitive is described by its path through pose space, sampled at
+:data:`POINTS` evenly spaced moments from its first row to its last, so the
+same path at any tempo gives the same description.  Two primitives are of a
+kind when those paths lie close: complete linkage over the root-mean-square
+distance between them as a share of the larger one's size (how far its path
+travels from its start), cut at :data:`TOLERANCE`, so the number of kinds is
+chosen by the take itself, small changes of amplitude stay one kind, and a
+small stroke is told from another small stroke as well as a large reach
+from another.
+
+Complete linkage is quadratic, so near-identical paths (repeated work holds
+many) are first gathered into leaders a quarter of the tolerance apart, and
+the linkage runs over the leaders: 10,000 primitives group in about a second
+(bench/speed.py).  The paths are visited in an order fixed by their values,
+so the kinds do not depend on the order of the takes.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from scipy.cluster import hierarchy
+from scipy.spatial.distance import pdist, squareform
+
+#: moments each primitive's path is sampled at
+POINTS = 8
+#: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
+#: chosen by the worse of the two labelled pick-and-place people among the values that keep the repeated-work
+#: generator's tuning seeds at their best (bench/repetitions.py)
+TOLERANCE = 0.45
+#: a path's size counts as at least this share of the take's median size: holds are alike by where they are
+FLOOR = 0.1
+#: leaders gather paths within this share of the tolerance before the linkage
+LEADER_SHARE = 0.25
+
+
+def paths(Y: np.ndarray, segments: Sequence[tuple[int, int]]) -> np.ndarray:
+    """Each segment's path through ``Y`` (frames x dims), sampled at :data:`POINTS` moments: segments x
+    (POINTS x dims), linearly interpolated between rows."""
+    if len(segments) == 0:
+        return np.empty((0, POINTS * Y.shape[1]))
+    ends = np.asarray(segments, dtype=float)
+    t = ends[:, :1] + (ends[:, 1:] - ends[:, :1]) * np.linspace(0.0, 1.0, POINTS)
+    low = np.floor(t).astype(np.int64)
+    high = np.minimum(low + 1, len(Y) - 1)
+    w = (t - low)[..., None]
+    return ((1 - w) * Y[low] + w * Y[high]).reshape(len(segments), -1)
+
+
+def sizes(P: np.ndarray) -> np.ndarray:
+    """How far each path travels from its start: the largest distance of a moment from the first."""
+    if len(P) == 0:
+        return np.empty(0)
+    pts = P.reshape(len(P), POINTS, -1)
+    return np.linalg.norm(pts - pts[:, :1], axis=2).max(axis=1)
+
+
+def _visiting_order(P: np.ndarray) -> np.ndarray:
+    """The paths by their distance from the mean path: fixed by the values, whatever order the takes come in
+    and whichever sign the principal components take."""
+    return np.argsort(np.linalg.norm(P - P.mean(axis=0), axis=1), kind="stable")
+
+
+def _leaders(P: np.ndarray, size: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """Leaders (indices into ``P``) and each path's leader number: a path joins the nearest leader within
+    ``radius`` (a share of the larger of the two sizes), else leads."""
+    leaders: list[int] = []
+    centres = np.empty_like(P)
+    owner = np.empty(len(P), dtype=np.int64)
+    for i in _visiting_order(P).tolist():
+        if leaders:
+            k = len(leaders)
+            d = np.linalg.norm(centres[:k] - P[i], axis=1) / np.maximum(size[leaders], size[i])
+            j = int(np.argmin(d))
+            if d[j] <= radius:
+                owner[i] = j
+                continue
+        owner[i] = len(leaders)
+        centres[len(leaders)] = P[i]
+        leaders.append(i)
+    return np.array(leaders, dtype=np.int64), owner
+
+
+def _dissimilarities(P: np.ndarray, size: np.ndarray) -> np.ndarray:
+    """Condensed distances between the paths, each over the larger of the two paths' sizes."""
+    out = pdist(P)
+    at = 0
+    for i in range(len(P) - 1):
+        row = slice(at, at + len(P) - 1 - i)
+        out[row] /= np.maximum(size[i], size[i + 1 :])
+        at = row.stop
+    return out
+
+
+def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
+    """One kind per path in ``P`` (rows of :func:`paths`), numbered from the largest kind down (ties: the kind
+    nearest the mean path first)."""
+    n = len(P)
+    if n == 0:
+        return np.empty(0, dtype=np.int64)
+    tolerance = TOLERANCE if tolerance is None else tolerance
+    if float(np.median(sizes(P))) <= 0:
+        return np.zeros(n, dtype=np.int64)
+    # a root-mean-square distance over the moments, as a share of the larger path's size
+    size = _sizes_for_distance(P)
+    leaders, owner = _leaders(P, size, LEADER_SHARE * tolerance)
+    if len(leaders) == 1:
+        group = np.zeros(1, dtype=np.int64)
+    else:
+        tree = hierarchy.linkage(_dissimilarities(P[leaders], size[leaders]), "complete")
+        group = hierarchy.fcluster(tree, tolerance, criterion="distance") - 1
+    raw = group[owner]
+    counts = np.bincount(raw)
+    first = np.full(len(counts), n)
+    np.minimum.at(first, raw, np.argsort(_visiting_order(P)))
+    rank = np.lexsort((first, -counts))
+    number = np.empty(len(counts), dtype=np.int64)
+    number[rank] = np.arange(len(counts))
+    return number[raw]
+
+
+def dissimilarity(P: np.ndarray) -> np.ndarray:
+    """The square matrix of :func:`cluster`'s dissimilarities between the paths ``P`` (one take's)."""
+    size = _sizes_for_distance(P)
+    return squareform(_dissimilarities(P, size)) if len(P) > 1 else np.zeros((len(P), len(P)))
+
+
+def _sizes_for_distance(P: np.ndarray) -> np.ndarray:
+    """Each path's size as the dissimilarities divide by: at least :data:`FLOOR` of the median, as a norm."""
+    size = sizes(P)
+    return np.maximum(size, max(FLOOR * float(np.median(size)), 1e-300)) * np.sqrt(POINTS)
+
+
+def of(Z: np.ndarray, segments: Sequence[tuple[int, int]], tolerance: float | None = None) -> np.ndarray:
+    """The kinds of one take's segments, from its reduced trajectory ``Z``."""
+    return cluster(paths(Z, segments), tolerance)
+
+
+def shared_space(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
+    """Each take's trajectory in one principal-component space fitted to all of them.
+
+    ``takes``: per take its reduced trajectory (frames x k, centred on the take's own mean pose) and the
+    components it is in (k x feature columns, the same columns for every take).  The scatter of the takes in
+    feature space is summed from their own components, so no take is filtered or stacked again."""
+    widths = {basis.shape[1] for _, basis in takes}
+    if len(widths) > 1:
+        raise ValueError(
+            f"takes to group must have the same feature columns (one skeleton), got widths {sorted(widths)}"
+        )
+    scatter = sum(basis.T @ (Z.T @ Z) @ basis for Z, basis in takes)
+    _, power, Vt = np.linalg.svd(scatter, hermitian=True)
+    share = np.cumsum(power) / max(float(power.sum()), 1e-300)
+    k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
+    return [Z @ (basis @ Vt[:k].T) for Z, basis in takes]

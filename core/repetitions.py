@@ -1,0 +1,210 @@
+"""Repetitions: where a repeated pattern of kinds starts each time, and which repetitions are loops.
+
+A bout is a run of primitives whose kinds repeat one pattern (a stroke down
+and back, a gait cycle's primitives) at least :data:`MIN_REPEATS` times in a
+row.  Bouts are taken greedily, the one covering most primitives first (the
+shorter pattern on ties), so a bout of strokes is not read as half as many
+double strokes.
+
+The phase: every repetition of a bout starts at the same point of its cycle,
+the boundary where the body is slowest (the lowest speed at the cycle's
+start, averaged over the bout), among the rotations of the pattern that keep
+all but at most one of the bout's repetitions.  Outside bouts only the rests
+stay (primitive boundaries of strength 90 degrees or more), so the
+repetition level cuts a take into repetitions and the movements between
+them.
+
+A repetition is a loop when its last pose comes back to its first within
+:data:`LOOP_STEPS` of its own mean per-frame step: played as a cycle, it
+jumps where it wraps by no more than that many frames of its own motion.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import kinds as _kinds
+from .baselines import speed
+
+#: the fewest repetitions of a pattern that make a bout
+MIN_REPEATS = 2
+#: the longest pattern, in primitives
+MAX_PERIOD = 8
+#: a repetition is a loop when its first and last poses lie within this many of its mean per-frame steps
+LOOP_STEPS = 2.0
+#: which point of its cycle every repetition of a bout starts at: "slowest" (the rotation of the pattern whose
+#: starts are slowest on average) or "start" (where the bout's first full repetition starts)
+PHASE = "start"
+#: the fewest primitives a bout holds: two repetitions of one primitive are not yet a pattern
+MIN_PRIMITIVES = 3
+#: a bout's period is a multiple of the pattern's when the primitives that multiple apart are less than this
+#: share as unlike as those one pattern apart
+HALVING = 0.5
+#: a repetition added at a bout's ends, where the kinds vary, lasts this share of its typical one
+DURATION = (0.6, 1.6)
+#: primitive boundaries at least this strong (degrees) are rests, kept between non-repeated movements
+REST_STRENGTH = 90.0
+
+
+@dataclass(frozen=True)
+class Level:
+    """A take cut at the repetition level: boundaries (rows) and, per segment, its bout (-1: none), its
+    number in the bout (1-based; 0: not a repetition), whether it is a loop, and the primitives it holds
+    (``first``: index of its first primitive; it holds ``count``)."""
+
+    boundaries: np.ndarray
+    bouts: np.ndarray
+    numbers: np.ndarray
+    loops: np.ndarray
+    first: np.ndarray
+    count: np.ndarray
+
+
+def _repeats(kinds: np.ndarray, period: int) -> np.ndarray:
+    """For every start, how many times the ``period`` kinds from it repeat in a row (1: once)."""
+    n = len(kinds)
+    out = np.ones(n, dtype=np.int64)
+    if n < 2 * period:
+        return out
+    same = kinds[:-period] == kinds[period:]
+    at = np.arange(len(same))
+    # run[i]: how many equal pairs in a row from i (the distance to the next unequal one)
+    run = np.append(np.minimum.accumulate(np.where(same, len(same), at)[::-1])[::-1] - at, 0)
+    out[: n - period + 1] = 1 + run[: n - period + 1] // period
+    out[n - period + 1 :] = 0
+    return out
+
+
+def _period(D: np.ndarray, first: int, period: int, count: int, max_period: int) -> int:
+    """The period of a bout found at ``period``: a multiple of it when the primitives one multiple apart are
+    far more alike (:data:`HALVING`) than those one period apart, as in a cycle whose two halves are alike."""
+    span = range(first, first + period * count)
+
+    def unlike(lag: int) -> float:
+        return float(np.mean([D[j, j + lag] for j in span if j + lag < span.stop]))
+
+    lags = [period * m for m in range(2, max_period // period + 1) if period * count >= 2 * period * m]
+    if not lags:
+        return period
+    best = min(lags, key=unlike)
+    return best if unlike(best) < HALVING * unlike(period) else period
+
+
+def _extend(kinds: np.ndarray, rows: np.ndarray, rests: np.ndarray, taken: np.ndarray,
+            reps: list[tuple[int, int]], period: int) -> list[tuple[int, int]]:  # fmt: skip
+    """``reps`` (primitive ranges [a, b)) grown on both sides by repetitions that start with the bout's first
+    kind and last about as long as its typical one (:data:`DURATION`), whatever primitives they hold."""
+    n = len(kinds)
+    anchor = kinds[reps[0][0]]
+    typical = float(np.median([rows[b] - rows[a] for a, b in reps]))
+
+    def fits(a: int, b: int) -> float:
+        ratio = (rows[b] - rows[a]) / typical
+        if taken[a:b].any() or not DURATION[0] <= ratio <= DURATION[1]:
+            return np.inf
+        return abs(np.log(ratio))
+
+    while True:  # forwards: the next repetition ends where the anchor comes again, at a rest, or at the end
+        a = reps[-1][1]
+        if a >= n or kinds[a] != anchor:
+            break
+        ends = [b for b in range(a + 1, min(n, a + 2 * period) + 1) if b == n or kinds[b] == anchor or rests[b]]
+        cost, b = min(((fits(a, b), b) for b in ends), default=(np.inf, 0))
+        if not np.isfinite(cost):
+            break
+        reps.append((a, b))
+    while True:  # backwards: the previous one starts with the anchor
+        b = reps[0][0]
+        starts = [a for a in range(max(0, b - 2 * period), b) if kinds[a] == anchor]
+        cost, a = min(((fits(a, b), a) for a in starts), default=(np.inf, 0))
+        if not np.isfinite(cost):
+            break
+        reps.insert(0, (a, b))
+    return reps
+
+
+def bouts(kinds: np.ndarray, rows: np.ndarray, D: np.ndarray, rests: np.ndarray, slowness: np.ndarray, *,
+          min_repeats: int = MIN_REPEATS, max_period: int = MAX_PERIOD) -> list[list[tuple[int, int]]]:  # fmt: skip
+    """The bouts of a take's primitives, each a list of repetitions (primitive ranges [a, b)), in take order.
+
+    ``kinds`` per primitive; ``rows``: each primitive's first row and, last, the take's last; ``D``: the
+    primitives' dissimilarities (:func:`core.kinds.dissimilarity`); ``rests[j]``: whether a rest lies before
+    primitive j; ``slowness``: the body's speed where each primitive starts, for the phase."""
+    kinds = np.asarray(kinds, dtype=np.int64)
+    work = kinds.copy()
+    n = len(work)
+    taken = np.zeros(n, dtype=bool)
+    found = []
+    while True:
+        best = None
+        for p in range(1, min(max_period, n // min_repeats) + 1):
+            reps = _repeats(work, p)
+            cover = np.where((reps >= min_repeats) & (reps * p >= MIN_PRIMITIVES), reps * p, 0)
+            i = int(np.argmax(cover))
+            if cover[i] > 0 and (best is None or cover[i] > best[0]):
+                best = (int(cover[i]), i, p, int(reps[i]))
+        if best is None:
+            break
+        _, i, p, r = best
+        options = []
+        for q in range(p if PHASE == "slowest" else 1):
+            rq = int(_repeats(work, p)[i + q]) if i + q < n else 0
+            if rq >= max(min_repeats, r - 1) and rq * p >= MIN_PRIMITIVES:
+                options.append((float(np.mean(slowness[i + q + p * np.arange(rq)])), q, rq))
+        _, q, r = min(options)
+        first = i + q
+        period = _period(D, first, p, r, max_period)
+        r = r * p // period
+        reps = _extend(kinds, rows, rests, taken, [(first + k * period, first + (k + 1) * period)
+                                                   for k in range(r)], period)  # fmt: skip
+        for a, b in reps:
+            taken[a:b] = True
+            work[a:b] = -1 - np.arange(a, b)  # matches nothing again
+        found.append(reps)
+    return sorted(found)
+
+
+def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
+          loop_steps: float = LOOP_STEPS) -> Level:  # fmt: skip
+    """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
+    strengths of the boundaries between them."""
+    s = speed(Z)
+    m = len(segments)
+    rows = np.array([a for a, _ in segments] + ([segments[-1][1]] if m else []), dtype=np.int64)
+    rests = np.zeros(m + 1, dtype=bool)
+    rests[1:m] = np.asarray(strengths) >= REST_STRENGTH
+    D = _kinds.dissimilarity(_kinds.paths(Z, segments))
+    found = bouts(np.asarray(kinds), rows, D, rests, s[rows[:m]]) if m else []
+    owner = np.full(m, -1)
+    number = np.zeros(m, dtype=np.int64)
+    heads = np.zeros(m + 1, dtype=bool)  # heads[j]: a segment of this level starts at primitive j
+    heads[0] = True
+    for b, reps in enumerate(found):
+        for k, (lo, hi) in enumerate(reps):
+            owner[lo:hi] = b
+            number[lo] = k + 1
+            heads[lo] = heads[hi] = True
+    for j in range(1, m):
+        if owner[j] < 0 and owner[j - 1] < 0 and rests[j]:
+            heads[j] = True
+    first = np.flatnonzero(heads[:m])
+    count = np.diff([*first.tolist(), m])
+    bout = owner[first]
+    numbers = number[first]
+    loops = np.zeros(len(first), dtype=bool)
+    for j, (f, c) in enumerate(zip(first.tolist(), count.tolist(), strict=True)):
+        if numbers[j]:
+            loops[j] = is_loop(Z[rows[f] : rows[f + c] + 1], loop_steps)
+    return Level(rows[first[1:]], bout, numbers, loops, first, count)
+
+
+def is_loop(Y: np.ndarray, loop_steps: float = LOOP_STEPS) -> bool:
+    """Whether the path ``Y`` (its rows, first to last) comes back to its first pose within ``loop_steps``
+    of its own mean per-frame step."""
+    if len(Y) < 3:
+        return False
+    step = float(np.linalg.norm(np.diff(Y, axis=0), axis=1).mean())
+    return step > 0 and float(np.linalg.norm(Y[-1] - Y[0])) <= loop_steps * step

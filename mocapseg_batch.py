@@ -47,7 +47,9 @@ HERE = Path(__file__).resolve()
 WORKER = HERE.with_name("mocapseg_batch_worker.py")
 RESULT = "@@mocapseg-result "
 SUMMARY_CSV = "summary.csv"
-CSV_FIELDS = ("take", "status", "source", "frames", "fps", "boundaries", "components", "seconds", "error")
+CSV_FIELDS = ("take", "status", "source", "frames", "fps", "boundaries", "components", "level", "repetitions", "loops",
+              "seconds", "error")  # fmt: skip
+LIBRARY_JSON = "library.json"
 READ_OPTIONS = ("bones", "include_root_location", "fps")
 OUTPUT_OPTIONS = ("marker_prefix", "name_template", "start_at_one", "nla")
 EXPORTS = {"gltf": ".gltf", "fbx": ".fbx"}
@@ -117,7 +119,10 @@ def parser(core) -> argparse.ArgumentParser:
     ap.add_argument("--include-root-location", action="store_true", help="add the root bone's location curves")
     ap.add_argument("--fps", type=float, default=0.0, help="frame rate of the takes; 0 (default) reads each file's")
     ap.add_argument("--marker-prefix", default="prim_", help="marker names: prefix + number (default: prim_)")
-    ap.add_argument("--name-template", default="{action}_prim{index:03d}", help="primitive action names")
+    ap.add_argument("--name-template", default="{action}_prim{index:03d}_k{kind}",
+                    help="primitive action names; fields {action}, {index}, {start}, {end}, {kind}, {repetition}")
+    ap.add_argument("--library", action="store_true",
+                    help="group the segments of every take of the run into one set of kinds: library.json")
     ap.add_argument("--start-at-one", action="store_true", help="move every primitive to start at frame 1")
     ap.add_argument("--nla", action="store_true", help="lay the primitives out as NLA strips (needs --split)")
     return ap
@@ -148,7 +153,7 @@ def check(args: argparse.Namespace, core) -> tuple[object | None, str | None]:
     if not args.marker_prefix:
         return None, "--marker-prefix must not be empty"
     try:
-        args.name_template.format(action="take", index=1, start=1, end=2)
+        args.name_template.format(action="take", index=1, start=1, end=2, kind=0, repetition=0)
     except (KeyError, IndexError, ValueError) as exc:
         return None, f"--name-template {args.name_template!r} is not valid: {exc}"
     out = args.out
@@ -463,7 +468,64 @@ def row_from_summary(name: str, status: str, data: dict) -> dict:
         "take": printable(name), "status": status, "source": printable(data["source"]), "frames": data["frames"],
         "fps": round(data["fps"], 3), "boundaries": len(data["boundaries"]["frames"]),
         "components": data["components"], "seconds": round(data["timings"]["take"], 3), "error": "",
+        **repetitions_of(data),
     }  # fmt: skip
+
+
+def repetitions_of(data: dict) -> dict:
+    """The take's level, how many repetitions it holds (in any bout) and how many of them are loops."""
+    numbers, bouts, loops = data.get("repetitions", []), data.get("bouts", []), data.get("loops", [])
+    if data.get("level") == "repetition":
+        reps = [i for i, n in enumerate(numbers) if n]
+        return {"level": "repetition", "repetitions": len(reps), "loops": sum(bool(loops[i]) for i in reps)}
+    starts = {(b, n) for b, n in zip(bouts, numbers, strict=True) if n}
+    return {"level": data.get("level", "primitive"), "repetitions": len(starts), "loops": ""}
+
+
+def write_library(out: Path, names: list[str], core) -> Path | None:
+    """``library.json``: one set of kinds for the segments of every take of the run (``--library``), with
+    per kind how many segments, in which takes, and a representative one (nearest the kind's mean path)."""
+    import numpy as np
+
+    grouping = importlib.import_module(f"{core.__name__}.grouping")
+    kinds_module = importlib.import_module(f"{core.__name__}.kinds")
+    takes = []
+    for name in names:
+        try:
+            data = json.loads((out / f"{name}.json").read_text())
+        except (OSError, ValueError):
+            continue
+        if "library" in data:
+            takes.append((name, data))
+    if not takes:
+        return None
+    parts = [(np.array(d["library"]["scatter"]), np.array(d["library"]["basis"]),
+              np.array(d["library"]["paths"]).reshape(len(d["segments"]), -1)) for _, d in takes]  # fmt: skip
+    try:
+        found = grouping.group_paths(parts, takes[0][1]["library"]["variance"])
+    except ValueError as exc:
+        print(f"mocapseg_batch: --library: {exc}", file=sys.stderr, flush=True)
+        return None
+    axes = kinds_module.shared_axes([(a, b) for a, b, _ in parts], takes[0][1]["library"]["variance"])
+    shared = [kinds_module.in_axes(P, basis, axes) for _, basis, P in parts]
+    members: dict[int, list[tuple[str, int, np.ndarray, list[int]]]] = {}
+    for (name, data), kinds, P in zip(takes, found, shared, strict=True):
+        for j, k in enumerate(kinds.tolist()):
+            members.setdefault(k, []).append((name, j, P[j], data["segments"][j]))
+    per_kind = []
+    for k in sorted(members):
+        group = members[k]
+        mean = np.mean([p for *_, p, _ in group], axis=0)
+        name, j, _, frames = min(group, key=lambda m: float(np.linalg.norm(m[2] - mean)))
+        where: dict[str, list[int]] = {}
+        for n, i, *_ in group:
+            where.setdefault(n, []).append(i)
+        per_kind.append({"kind": k, "count": len(group), "takes": where,
+                         "representative": {"take": name, "segment": j, "frames": frames}})  # fmt: skip
+    library = {"takes": {name: kinds.tolist() for (name, _), kinds in zip(takes, found, strict=True)},
+               "kinds": per_kind}  # fmt: skip
+    atomic_write(out / LIBRARY_JSON, json.dumps(library, indent=2))
+    return out / LIBRARY_JSON
 
 
 def write_summary(out: Path, rows: dict[str, dict]) -> None:
@@ -494,7 +556,7 @@ def run(args: argparse.Namespace, mocapseg) -> int:
     read = {k: getattr(args, k) for k in READ_OPTIONS}
     output = {k: getattr(args, k) for k in OUTPUT_OPTIONS}
     options = {"settings": settings.to_dict(), "read": read, "output": output, "split": args.split,
-               "plots": args.plots, "export": sorted(args.export)}  # fmt: skip
+               "plots": args.plots, "export": sorted(args.export), "library": args.library}  # fmt: skip
     out = args.out.resolve()
     cores = os.cpu_count() or 1
     if args.jobs > cores:
@@ -544,7 +606,8 @@ def run(args: argparse.Namespace, mocapseg) -> int:
         jobs.append({"name": take.name, "source": take.real,
                      "input": take.record, "version": version, "options": options, "settings": settings.to_dict(),
                      "read": read, "output": output, "split": args.split, "plots": args.plots,
-                     "export": sorted(args.export), "outputs": {k: str(p) for k, p in paths.items()}})  # fmt: skip
+                     "export": sorted(args.export), "library": args.library,
+                     "outputs": {k: str(p) for k, p in paths.items()}})  # fmt: skip
     by_name = {t.name: t for t in takes}
 
     stop = Stop()
@@ -567,6 +630,11 @@ def run(args: argparse.Namespace, mocapseg) -> int:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
     write_summary(out, rows)
+    if args.library and not stop:
+        done_takes = [t.name for t in takes if rows.get(t.name, {}).get("status") in ("ok", "skipped")]
+        library = write_library(out, done_takes, core)
+        if library:
+            print(f"mocapseg_batch: kinds of {len(done_takes)} takes in {library}", flush=True)
     bad = sum(r["status"] == "failed" for r in rows.values())
     seconds = time.perf_counter() - start
     if stop:

@@ -134,6 +134,11 @@ def take(job: dict, mocapseg) -> dict:
             "strengths": [round(s, 3) for s in seg.strengths.tolist()],
         },
         "segments": [list(s) for s in seg.segment_frames],
+        "level": seg.level,
+        "kinds": seg.kinds.tolist(),
+        "repetitions": seg.repetitions.tolist(),
+        "bouts": seg.bouts.tolist(),
+        "loops": seg.loops.tolist(),
         "components": seg.components,
         "explained_variance": seg.explained_variance,
         "actions": [a.name for a in made],
@@ -141,6 +146,13 @@ def take(job: dict, mocapseg) -> dict:
         "exports": exported,
         "timings": {**seg.timings, "take": time.perf_counter() - t0},
     }
+    if job.get("library"):  # what the parent groups every take of the run by (core.grouping.group_paths)
+        kinds = importlib.import_module(f"{mocapseg.__name__}.core.kinds")
+        Z = seg.trajectory
+        summary["library"] = {
+            "scatter": (Z.T @ Z).tolist(), "basis": seg.basis.tolist(),
+            "paths": kinds.paths(Z, seg.segments).tolist(), "variance": seg.settings.variance,
+        }  # fmt: skip
     if job["plots"]:
         try:
             plot = importlib.import_module(f"{mocapseg.__name__}.dev.plot")

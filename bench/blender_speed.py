@@ -110,6 +110,14 @@ def main() -> None:
     print(f"  of which read (foreach_get): {fast:.3f} s; the same curves with FCurve.evaluate: {slow:.3f} s")
     print("  engine stages: " + ", ".join(f"{k} {v * 1e3:.0f} ms" for k, v in seg.timings.items()))
     print(f"split into {len(cuts) + 1} actions: {median(split, 3):.3f} s")
+    plain = median(lambda: api.segment(obj, scene=scene).timings)
+    timed = [api.segment(obj, scene=scene).timings for _ in range(5)]
+    kinds = sorted(t["kinds"] for t in timed)[2]
+    total = sorted(t["total"] for t in timed)[2]
+    switch = median(lambda: seg.at(level="repetition"), 21)
+    print(f"kinds and repetitions: {kinds * 1e3:.1f} ms of Detect's {total * 1e3:.0f} ms "
+          f"({kinds / (total - kinds):.0%} of the rest of Detect; the whole Detect call {plain:.3f} s); "
+          f"the level switch from the cache {switch * 1e3:.1f} ms")  # fmt: skip
 
     mocapseg_addon.register()  # the panel's settings, whose Granularity and Minimum Length re-cut at once
     bpy.ops.mocapseg.detect_boundaries()

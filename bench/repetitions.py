@@ -53,6 +53,7 @@ from mocapseg.dev import evaluate
 #: seeds whose takes choose constants, and the seeds that are scored; never the same
 TUNE_SEEDS = tuple(range(100, 106))
 EVAL_SEEDS = tuple(range(6))
+CHANCE_DRAWS = 20
 PAUSE = (0.3, 1.5)  #: seconds of rest around non-repeated movements and between bouts
 
 
@@ -261,11 +262,18 @@ def cuts(method: str, X: np.ndarray, fps: float) -> tuple[np.ndarray, core.Segme
 def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
     """Pooled F1 (strict and phase-free, at the quarter-repetition tolerance; phase-free at 1/3 s) and the
     share of bouts counted exactly."""
-    hits = {"strict": [0, 0, 0], "free": [0, 0, 0], "third": [0, 0, 0]}
+    hits = {"strict": [0, 0, 0], "free": [0, 0, 0], "third": [0, 0, 0], "chance": [0, 0, 0]}
     exact: list[bool] = []
+    rng = np.random.default_rng(0)
     for take in takes:
         found, seg = cuts(method, take.features, take.fps)
         tol = tolerance(take)
+        n = len(take.features)
+        for _ in range(CHANCE_DRAWS):  # the same cuts, circularly shifted: placed without looking
+            m = evaluate.match((found + rng.integers(n)) % n, take.truth, tol)
+            hits["chance"][0] += m.matched / CHANCE_DRAWS
+            hits["chance"][1] += m.predicted / CHANCE_DRAWS
+            hits["chance"][2] += m.reference / CHANCE_DRAWS
         for key, pred, t in (("strict", found, tol), ("free", phase_free(found, take, tol), tol),
                              ("third", phase_free(found, take, take.fps / 3), take.fps / 3)):  # fmt: skip
             m = evaluate.match(pred, take.truth, t)
@@ -280,12 +288,100 @@ def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
 
 
 def synthetic_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
-    rows = ["| regime | " + " | ".join(METHODS) + " | count exact |", "|---|" + "---:|" * (len(METHODS) + 1)]
+    """Per regime: HCC+ at the repetition level (strict, phase-free, phase-free at 1/3 s, chance, counts
+    exact), and every other method's phase-free F1 with its cuts read as repetition cuts."""
+    head = ["regime", "strict", "phase-free", "at 1/3 s", "chance", "count exact", *METHODS[1:]]
+    rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
     for regime in REGIMES:
         takes = [generate(regime, s) for s in seeds]
-        scores = {m: score(m, takes) for m in METHODS}
-        cells = [f"{scores[m]['free']:.3f}" for m in METHODS]
-        rows.append(f"| {regime.name} | " + " | ".join(cells) + f" | {scores[METHODS[0]]['exact']:.2f} |")
+        ours = score(METHODS[0], takes)
+        others = [f"{score(m, takes)['free']:.3f}" for m in METHODS[1:]]
+        rows.append(f"| {regime.name} | {ours['strict']:.3f} | **{ours['free']:.3f}** | {ours['third']:.3f} | "
+                    f"{ours['chance']:.3f} | {ours['exact']:.2f} | " + " | ".join(others) + " |")  # fmt: skip
+    return "\n".join(rows)
+
+
+def regimes_text() -> str:
+    return "\n".join(f"- *{r.name}*: {r.description}" + (f", {r.fps:g} fps" if r.fps != 60 else "")
+                     for r in REGIMES)  # fmt: skip
+
+
+def tolerance_table(values: tuple[float, ...] = (0.3, 0.45, 0.6)) -> str:
+    """How the kinds' tolerance was chosen: each value's ARI per person and its worst phase-free F1 over the
+    repeated-work tuning seeds."""
+    takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
+    recordings = labels.load()
+    feats = [labels.rotation_features(r.markers) for r in recordings]
+    people = labels.people(recordings)
+    rows = ["| tolerance | " + " | ".join(f"ARI {p}" for p in people) + " | worst regime (tuning seeds) |",
+            "|---:|" + "---:|" * (len(people) + 1)]  # fmt: skip
+    kept = core.kinds.TOLERANCE
+    try:
+        for value in values:
+            core.kinds.TOLERANCE = value
+            ari = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx])[0] for idx in people.values()]
+            worst = min(score(METHODS[0], t)["free"] for t in takes.values())
+            mark = " (shipped)" if value == kept else ""
+            rows.append(f"| {value:g}{mark} | " + " | ".join(f"{a:.3f}" for a in ari) + f" | {worst:.3f} |")
+    finally:
+        core.kinds.TOLERANCE = kept
+    return "\n".join(rows)
+
+
+# --- gait cycles of real walks ----------------------------------------------------------------------
+
+#: the walks in tests/data and their feet (left, right), as the files name them
+WALKS = {"12_01": ("LeftFoot", "RightFoot"), "131_01": ("LeftAnkle", "RightAnkle"),
+         "131_02": ("LeftAnkle", "RightAnkle")}  # fmt: skip
+
+
+def foot_contacts(height: np.ndarray, fps: float) -> np.ndarray:
+    """Rows where the foot comes down: the start of each run, 0.1 s or longer, of the foot low (within a fifth
+    of its range above its lowest) and slow (under a third of its 90th-percentile speed); a run starting
+    within 0.4 s of the previous one's start is the same step."""
+    from mocapseg.core.baselines import runs
+
+    low = height < height.min() + 0.2 * (np.percentile(height, 95) - height.min())
+    speed_ = np.abs(np.gradient(height)) * fps
+    slow = speed_ < np.percentile(speed_, 90) / 3
+    out: list[int] = []
+    for a, b in runs(low & slow):
+        if b - a + 1 >= 0.1 * fps and a > 0 and (not out or a - out[-1] >= 0.4 * fps):
+            out.append(a)
+    return np.array(out, dtype=np.int64)
+
+
+def gait(name: str) -> tuple[np.ndarray, float, np.ndarray]:
+    """A walk's features, frame rate and gait-cycle starts (the left foot's contacts), from the BVH."""
+    from mocapseg.core import features
+    from mocapseg.dev import bvh, kinematics
+
+    path = synthetic.ROOT / "tests" / "data" / f"{name}.bvh"
+    X = features.stack(bvh.read(path).bones())
+    feet, fps = kinematics.positions(path, WALKS[name])
+    skip = 1 if name in synthetic.REFERENCE_POSE_TAKES else 0
+    return X[skip:], fps, foot_contacts(feet[WALKS[name][0]][skip:, 1], fps)
+
+
+def gait_table() -> str:
+    """Per walk: the cycles the feet give, the repetitions found, and every method's phase-free F1 against the
+    cycle starts (inside the walking part), at a quarter of the median cycle (0.1-1/3 s)."""
+    head = ["walk", "cycles (feet)", "repetitions found", *[f"{m} F1" for m in METHODS]]
+    rows = ["| " + " | ".join(head) + " |", "|---|---:|---:|" + "---:|" * len(METHODS)]
+    for name in WALKS:
+        X, fps, truth = gait(name)
+        period = float(np.median(np.diff(truth)))
+        take = RepeatedTake(X, fps, truth, (Bout(float(truth[0]), float(truth[-1]), len(truth) - 1, period),), "")
+        tol = tolerance(take)
+        cells = []
+        found_reps = 0
+        for method in METHODS:
+            found, seg = cuts(method, X, fps)
+            inside = found[(found > truth[0] - period / 2) & (found < truth[-1] + period / 2)]
+            cells.append(f"{evaluate.match(phase_free(inside, take, tol), truth, tol).f1:.3f}")
+            if method == METHODS[0]:
+                found_reps = int((seg.repetitions > 0).sum())
+        rows.append(f"| {name} | {len(truth) - 1} | {found_reps} | " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
 
@@ -374,5 +470,7 @@ def kinds_table() -> str:
 
 
 if __name__ == "__main__":
+    print(gait_table())
     print(kinds_table())
     print(synthetic_table())
+    print(tolerance_table())

@@ -9,6 +9,8 @@
 2. ``core.hcc.levels`` (the whole hierarchy) on smooth 8-D trajectories from
    10^3 to 10^6 rows, with its peak memory and the naive version where it
    finishes in reasonable time.  Target: <= 4 s at 10^5 rows.
+3. ``core.group`` on 10,000 primitives: repeated-work takes of one skeleton
+   (bench/repetitions.py), with its peak memory.  Target: <= 5 s, <= 1 GB.
 """
 
 from __future__ import annotations
@@ -131,6 +133,30 @@ def scaling_table(sizes: list[int], repeats: int) -> str:
     return table(header, rows)
 
 
+def group_table() -> str:
+    """``core.group`` over takes of repeated work holding 10,000 primitives between them."""
+    import repetitions
+
+    takes, count, seed = [], 0, 0
+    while count < 10_000:
+        take = repetitions.generate("mixed", 1000 + seed)
+        seed += 1
+        if take.skeleton != "3dsmax":
+            continue
+        seg = core.segment(take.features, take.fps)
+        takes.append((take.features, seg))
+        count += len(seg.segments)
+    tracemalloc.start()
+    start = time.perf_counter()
+    found = core.group(takes)
+    seconds = time.perf_counter() - start
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    kinds = len({k for f in found for k in f.tolist()})
+    return table(["takes", "primitives", "kinds", "seconds", "peak memory (MB)"],
+                 [[str(len(takes)), f"{count:,}", str(kinds), f"{seconds:.2f}", f"{peak / 1e6:.0f}"]])  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="stop the scaling table at 10^5 rows")
@@ -144,6 +170,10 @@ def main() -> None:
     print("core.hcc.levels alone (the whole hierarchy), smooth 8-D trajectories:")
     print(scaling_table(sizes, max(3, args.repeats // 2)))
     print("targets: 10^5 rows <= 4 s; peak memory growing linearly (O(n k))")
+    print()
+    print("core.group (kinds across takes) on 10,000 primitives:")
+    print(group_table())
+    print("targets: <= 5 s and <= 1 GB")
 
 
 if __name__ == "__main__":

@@ -28,7 +28,17 @@ def group(takes: Sequence[tuple[np.ndarray, Segmentation]], tolerance: float | N
                 f"take {i}: features of shape {X.shape} for a segmentation of {seg.frames} frames x "
                 f"{seg.basis.shape[1]} columns: give each take's segmentation with the features it was made from"
             )
-    spaces = kinds.shared_space([(seg.trajectory, seg.basis) for _, seg in takes], takes[0][1].settings.variance)
-    paths = [kinds.paths(Y, seg.segments) for Y, (_, seg) in zip(spaces, takes, strict=True)]
-    found = kinds.cluster(np.vstack(paths), tolerance)
-    return np.split(found, np.cumsum([len(p) for p in paths])[:-1])
+    parts = [(seg.trajectory.T @ seg.trajectory, seg.basis, kinds.paths(seg.trajectory, seg.segments))
+             for _, seg in takes]  # fmt: skip
+    return group_paths(parts, takes[0][1].settings.variance, tolerance)
+
+
+def group_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], variance: float,
+                tolerance: float | None = None) -> list[np.ndarray]:  # fmt: skip
+    """:func:`group` from what each take keeps of itself: its scatter (``Z.T @ Z``), its components and its
+    segments' paths in its own space (:func:`core.kinds.paths`), so a batch can group takes it segmented
+    one by one, elsewhere."""
+    axes = kinds.shared_axes([(inner, basis) for inner, basis, _ in parts], variance)
+    shared = [kinds.in_axes(np.asarray(P, dtype=float), basis, axes) for _, basis, P in parts]
+    found = kinds.cluster(np.vstack(shared), tolerance)
+    return np.split(found, np.cumsum([len(p) for p in shared])[:-1])

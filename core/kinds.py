@@ -139,19 +139,30 @@ def of(Z: np.ndarray, segments: Sequence[tuple[int, int]], tolerance: float | No
     return cluster(paths(Z, segments), tolerance)
 
 
-def shared_space(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
-    """Each take's trajectory in one principal-component space fitted to all of them.
-
-    ``takes``: per take its reduced trajectory (frames x k, centred on the take's own mean pose) and the
-    components it is in (k x feature columns, the same columns for every take).  The scatter of the takes in
-    feature space is summed from their own components, so no take is filtered or stacked again."""
+def shared_axes(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float) -> np.ndarray:
+    """Principal axes (feature columns x components) fitted to many takes at once, from each take's scatter
+    (``Z.T @ Z`` of its reduced trajectory, centred on its own mean pose) and the components it is in
+    (k x feature columns, the same columns for every take): no take is filtered or stacked again."""
     widths = {basis.shape[1] for _, basis in takes}
     if len(widths) > 1:
         raise ValueError(
             f"takes to group must have the same feature columns (one skeleton), got widths {sorted(widths)}"
         )
-    scatter = sum(basis.T @ (Z.T @ Z) @ basis for Z, basis in takes)
+    scatter = sum(basis.T @ inner @ basis for inner, basis in takes)
     _, power, Vt = np.linalg.svd(scatter, hermitian=True)
     share = np.cumsum(power) / max(float(power.sum()), 1e-300)
     k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
-    return [Z @ (basis @ Vt[:k].T) for Z, basis in takes]
+    return Vt[:k].T
+
+
+def shared_space(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
+    """Each take's reduced trajectory ``Z`` (with its components ``basis``) in the axes of
+    :func:`shared_axes`."""
+    axes = shared_axes([(Z.T @ Z, basis) for Z, basis in takes], variance)
+    return [Z @ (basis @ axes) for Z, basis in takes]
+
+
+def in_axes(P: np.ndarray, basis: np.ndarray, axes: np.ndarray) -> np.ndarray:
+    """Paths of one take's reduced space (rows of :func:`paths`) in shared ``axes``."""
+    k = basis.shape[0]
+    return (P.reshape(len(P), POINTS, k) @ (basis @ axes)).reshape(len(P), -1)

@@ -44,6 +44,9 @@ class Segmentation:
     first_frame: int = 0
     #: the principal components the trajectory is in (components x feature columns), for kinds across takes
     basis: np.ndarray | None = field(default=None, repr=False)
+    #: the kinds :func:`core.group` gave this take's primitives, with the primitive boundaries they were given
+    #: for: used in place of the take's own kinds while the primitives are those
+    grouped: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
     #: per segment: its kind (segments that look alike share one; at the repetition level, segments holding
     #: the same sequence of primitive kinds), see :mod:`core.kinds`
     kinds: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
@@ -93,9 +96,21 @@ class Segmentation:
         settings = self.settings.replace(**changes)
         start = time.perf_counter()
         rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
-        cut = _structure(self.trajectory, settings.level, rows, strengths)
+        cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped)
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
+
+    def with_kinds(self, kinds_of_primitives: np.ndarray) -> Segmentation:
+        """This take with its primitives' kinds given (by :func:`core.group`), its repetitions found from them.
+
+        The kinds hold while the primitives stay the same (another level, the same granularity); a
+        granularity that cuts other primitives gives the take its own kinds again."""
+        prims = self.at(level="primitive")
+        given = np.asarray(kinds_of_primitives, dtype=np.int64)
+        if given.shape != (len(prims.segments),):
+            raise ValueError(f"{given.size} kinds for {len(prims.segments)} primitives")
+        grouped = (prims.boundaries.copy(), given)
+        return dataclasses.replace(self, grouped=grouped).at(level=self.level)
 
 
 def _method(Z: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
@@ -169,11 +184,13 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
     return keep
 
 
-def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray) -> dict[str, np.ndarray]:
+def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray,
+               grouped: tuple[np.ndarray, np.ndarray] | None = None) -> dict[str, np.ndarray]:  # fmt: skip
     """The boundaries, strengths, kinds, bouts, repetition numbers and loops of a take at ``level``, from its
-    primitive boundaries ``rows`` and their ``strengths``."""
+    primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those primitives)."""
     prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
-    kind = kinds.of(Z, prims)
+    same = grouped is not None and np.array_equal(grouped[0], rows)
+    kind = grouped[1] if same else kinds.of(Z, prims)
     found = repetitions.level(Z, prims, kind, strengths)
     if level == "primitive":
         spread = {k: np.repeat(v, found.count) for k, v in

@@ -25,7 +25,7 @@ from .action_io import ActionError
 from .steps import drain
 
 __all__ = [
-    "ActionError", "clear_markers", "marker_boundaries", "scene_fps", "segment", "segment_steps", "split",
+    "ActionError", "clear_markers", "group", "marker_boundaries", "scene_fps", "segment", "segment_steps", "split",
     "split_steps", "write_markers",
 ]
 
@@ -92,13 +92,54 @@ def segment_steps(
         yield done, total + 1
     read_s = time.perf_counter() - start
     yield total, total + 1
-    rate = fps or scene_fps(scene or bpy.context.scene)
+    return _segment_take(take, fps or scene_fps(scene or bpy.context.scene), settings, read_s)
+
+
+def _segment_take(take: pose_features.Take, rate: float, settings: core.Settings, read_s: float) -> core.Segmentation:
+    """The segmentation of features read from an armature, in its frames, with the reading's time."""
     try:
         seg = core.segment(take.features, rate, settings)
     except ValueError as exc:
         raise ActionError(str(exc)) from None
     timings = {"read": read_s, **seg.timings, "total": seg.timings["total"] + read_s}
     return dataclasses.replace(seg, first_frame=take.first_frame, timings=timings)
+
+
+def group(
+    objs: Sequence[bpy.types.Object],
+    settings: core.Settings | None = None,
+    *,
+    bones: str = "ALL",
+    include_root_location: bool = False,
+    fps: float = 0.0,
+    scene: bpy.types.Scene | None = None,
+    **overrides: object,
+) -> list[core.Segmentation]:
+    """Segment every armature of ``objs`` and give their primitives one set of kinds (:func:`core.group`):
+    the same reach in two takes gets the same kind.  The armatures must share their bones (one skeleton).
+
+    At the repetition level the repetitions are then found from those kinds.
+    """
+    try:
+        settings = (settings or core.Settings()).replace(**overrides)
+    except (TypeError, ValueError) as exc:
+        raise ActionError(str(exc)) from None
+    if not objs:
+        raise ActionError("no armatures to group")
+    takes = []
+    for obj in objs:
+        take = drain(pose_features.read_steps(obj, bones=bones, representation=settings.representation,
+                                              include_root_location=include_root_location))  # fmt: skip
+        takes.append((take.features, _segment_take(take, fps or scene_fps(scene or bpy.context.scene),
+                                                   settings.replace(level="primitive"), 0.0)))  # fmt: skip
+    try:
+        found = core.group(takes)
+    except ValueError as exc:
+        raise ActionError(f"these takes cannot be grouped: {exc}") from None
+    out = []
+    for (_, seg), kinds in zip(takes, found, strict=True):
+        out.append(seg.with_kinds(kinds).at(level=settings.level))
+    return out
 
 
 def clear_markers(scene: bpy.types.Scene, obj: bpy.types.Object | None = None) -> int:
@@ -114,10 +155,21 @@ def write_markers(
 ) -> list[bpy.types.TimelineMarker]:
     """Replace the markers of ``obj``'s take (default: the active object's) with one per boundary.
 
-    Named ``prefix`` + number; other takes' markers and the user's own stay.
+    Named ``prefix`` + number + the kind of the segment the marker starts (``prim_004_k2``), and at the
+    repetition level its repetition's number in its bout (``prim_004_k1_r3``); other takes' markers and the
+    user's own stay.
     """
     obj = obj if obj is not None else bpy.context.active_object
-    return markers.write(scene, segmentation.boundary_frames.tolist(), prefix, markers.take_of(obj))
+    return markers.write(scene, segmentation.boundary_frames.tolist(), prefix, markers.take_of(obj),
+                         marker_labels(segmentation))  # fmt: skip
+
+
+def marker_labels(seg: core.Segmentation) -> list[str]:
+    """What each boundary's marker says after its number: the kind of the segment it starts, and that
+    segment's repetition number when it is a repetition of a bout."""
+    kinds, numbers = seg.kinds[1:].tolist(), seg.repetitions[1:].tolist()
+    repeated = seg.level == "repetition"
+    return [f"_k{k}" + (f"_r{n}" if repeated and n else "") for k, n in zip(kinds, numbers, strict=True)]
 
 
 def marker_boundaries(scene: bpy.types.Scene, obj: bpy.types.Object, prefix: str = "prim_") -> list[int]:
@@ -138,12 +190,15 @@ def split(
     obj: bpy.types.Object,
     boundaries: core.Segmentation | Sequence[int],
     *,
-    name_template: str = "{action}_prim{index:03d}",
+    name_template: str = "{action}_prim{index:03d}_k{kind}",
     start_at_one: bool = False,
     nla: bool = False,
     progress: Callable[[int, int], None] | None = None,
 ) -> split_module.Primitives:
     """One new action per primitive of ``obj``'s action, cut at ``boundaries`` (frames or a Segmentation).
+
+    Cut at a Segmentation, the names carry each piece's kind (``{kind}``, and ``{repetition}``), and at the
+    repetition level every loop is a cyclic action over its own frames; cut at frames, the kind is ``x``.
 
     Each primitive is a copy of the source trimmed to its frames (modifiers,
     mute, groups, easing, keyframe types and slots come along), with a fake
@@ -162,7 +217,7 @@ def split_steps(
     obj: bpy.types.Object,
     boundaries: core.Segmentation | Sequence[int],
     *,
-    name_template: str = "{action}_prim{index:03d}",
+    name_template: str = "{action}_prim{index:03d}_k{kind}",
     start_at_one: bool = False,
     nla: bool = False,
 ) -> Generator[tuple[int, int], None, split_module.Primitives]:
@@ -173,6 +228,13 @@ def split_steps(
     """
     # the frames segmented: what the bones' rotation curves span (a stray key elsewhere does not stretch it)
     first, last = pose_features.rotation_span(obj)
-    frames = boundaries.boundary_frames.tolist() if isinstance(boundaries, core.Segmentation) else list(boundaries)
+    about = None
+    if isinstance(boundaries, core.Segmentation):
+        frames = boundaries.boundary_frames.tolist()
+        about = [{"kind": k, "repetition": r, "loop": loop and boundaries.level == "repetition"}
+                 for k, r, loop in zip(boundaries.kinds.tolist(), boundaries.repetitions.tolist(),
+                                       boundaries.loops.tolist(), strict=True)]  # fmt: skip
+    else:
+        frames = list(boundaries)
     return split_module.steps(obj, frames, first=first, last=last, name_template=name_template,
-                              start_at_one=start_at_one, nla=nla)  # fmt: skip
+                              start_at_one=start_at_one, nla=nla, about=about)  # fmt: skip

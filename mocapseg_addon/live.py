@@ -1,5 +1,5 @@
-"""The granularity slider: the last Detect of each armature, re-cut at once when the panel's *Granularity*
-or *Minimum Length* moves, without sampling the action or clustering again.
+"""The granularity slider: the last Detect of each armature, re-cut at once when the panel's *Granularity*,
+*Minimum Length* or *Cut At* changes, without sampling the action or clustering again.
 
 HCC's and HCC+'s levels hold every granularity (``core.hcc.levels``), so a new merge
 angle or minimum length is ``Segmentation.at``: a comparison and a pass over
@@ -20,6 +20,8 @@ from .action_io import ActionError
 
 #: the panel's options that say how the action is read, beside the ``core.Settings`` fields
 READ_NAMES = ("bones", "include_root_location", "fps")
+#: the settings a cached detection is re-cut at (``Segmentation.at``)
+AFTER_THE_FACT = ("merge_angle", "min_length", "level")
 #: what a cached detection was made from, in the order the slider reports a change
 KEY_PARTS = ("action", "settings", "reading", "frame rate", "keys or bones")
 
@@ -29,7 +31,7 @@ _cache: dict[int, tuple[tuple, core.Segmentation]] = {}
 
 def _key(obj: bpy.types.Object, settings: core.Settings, reading: dict, scene: bpy.types.Scene) -> tuple:
     action = obj.animation_data.action if obj.animation_data else None
-    fixed = {k: v for k, v in settings.to_dict().items() if k not in ("merge_angle", "min_length")}
+    fixed = {k: v for k, v in settings.to_dict().items() if k not in AFTER_THE_FACT}
     prints = pose_features.fingerprint(obj, bones=reading["bones"],
                                        include_root_location=reading["include_root_location"])  # fmt: skip
     return (
@@ -45,6 +47,28 @@ def remember(obj: bpy.types.Object, seg: core.Segmentation, settings: core.Setti
              scene: bpy.types.Scene) -> None:  # fmt: skip
     """Keep Detect's detection of ``obj`` for the slider, with what it was made from."""
     _cache[obj.session_uid] = (_key(obj, settings, reading, scene), seg)
+
+
+def kept(obj: bpy.types.Object) -> core.Segmentation | None:
+    """``obj``'s kept detection, or None."""
+    entry = _cache.get(obj.session_uid)
+    return entry[1] if entry else None
+
+
+def replace(obj: bpy.types.Object, seg: core.Segmentation) -> None:
+    """Keep ``seg`` in place of ``obj``'s detection (the same take, cut or grouped differently)."""
+    _cache[obj.session_uid] = (_cache[obj.session_uid][0], seg)
+
+
+def detection_at(obj: bpy.types.Object, frames: list[int]) -> core.Segmentation | None:
+    """``obj``'s kept detection when its boundaries are exactly ``frames`` and its action is the one it
+    plays: what Split names its pieces' kinds after and makes its loops cyclic from; else None."""
+    kept = _cache.get(obj.session_uid)
+    action = obj.animation_data.action if obj.animation_data else None
+    if kept is None or action is None or kept[0][0] != action.session_uid:
+        return None
+    seg = kept[1]
+    return seg if seg.boundary_frames.tolist() == sorted(int(f) for f in frames) else None
 
 
 def forget() -> None:
@@ -68,7 +92,7 @@ def recut(obj: bpy.types.Object | None, group: bpy.types.PropertyGroup, scene: b
     changed = [part for part, a, b in zip(KEY_PARTS, made_from, now) if a != b]
     if changed:
         raise ActionError(f"the {' and '.join(changed)} of '{obj.name}' changed since its Detect: run Detect again")
-    seg = seg.at(merge_angle=settings.merge_angle, min_length=settings.min_length)
+    seg = seg.at(**{name: getattr(settings, name) for name in AFTER_THE_FACT})
     api.write_markers(scene, seg, group.marker_prefix, obj)
     _cache[obj.session_uid] = (made_from, seg)
     return seg
@@ -80,7 +104,7 @@ def method_changed(group: bpy.types.PropertyGroup, context: bpy.types.Context) -
 
 
 def regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> None:
-    """Property update of the panel's Granularity and Minimum Length: re-cut the cached detection, or say
+    """Property update of the panel's Granularity, Minimum Length and Cut At: re-cut the cached detection, or say
     in the panel why not.  Nothing escapes into Blender (which would print a traceback and tell the user nothing)."""
     obj = context.active_object
     note = ""
@@ -100,10 +124,17 @@ def show(context: bpy.types.Context, obj: bpy.types.Object, seg: core.Segmentati
     result = context.window_manager.mocapseg_result
     result.armature_uid, result.note = obj.session_uid, ""
     result.armature, result.action, result.method = obj.name, obj.animation_data.action.name, seg.method
+    result.level = seg.level
+    numbers = seg.repetitions
+    result.repetitions = int((numbers > 0).sum()) if seg.level == "repetition" else len(
+        {(b, n) for b, n in zip(seg.bouts.tolist(), numbers.tolist(), strict=True) if n})
+    result.loops = int(seg.loops[numbers > 0].sum()) if seg.level == "repetition" else 0
     result.boundaries, result.components = seg.boundaries.size, seg.components
     result.variance, result.seconds, result.actions = seg.explained_variance, seg.timings["total"], actions
     result.primitives.clear()
     strengths = [-1.0, *seg.strengths.tolist()]  # the strength of each primitive's first frame (the take's: none)
-    for i, ((start, end), strength) in enumerate(zip(seg.segment_frames, strengths), start=1):
+    rows = zip(seg.segment_frames, strengths, seg.kinds.tolist(), seg.repetitions.tolist(), seg.loops.tolist())
+    for i, ((start, end), strength, kind, repetition, loop) in enumerate(rows, start=1):
         item = result.primitives.add()
         item.index, item.start, item.end, item.strength = i, start, end, strength
+        item.kind, item.repetition, item.loop = kind, repetition, loop

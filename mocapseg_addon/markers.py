@@ -73,11 +73,11 @@ def has_markers(scene: bpy.types.Scene) -> bool:
     return bool(scene.get(RECORDS)) or scene.get(LEGACY_RECORD) is not None
 
 
-def check_prefix(prefix: str, count: int) -> None:
-    """Refuse a prefix that is empty or would make names longer than Blender keeps."""
+def check_prefix(prefix: str, count: int, label: str = "") -> None:
+    """Refuse a prefix that is empty or would make names longer than Blender keeps (with the longest label)."""
     if not prefix:
         raise ActionError("the marker prefix is empty: Split would take every marker in the scene for a cut")
-    longest = f"{prefix}{max(count, 1):03d}"
+    longest = f"{prefix}{max(count, 1):03d}{label}"
     if len(longest.encode()) > MARKER_NAME_LIMIT:
         raise ActionError(
             f"the marker prefix is {len(prefix.encode())} bytes; with its number a marker name must fit in "
@@ -110,13 +110,14 @@ def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
     return removed
 
 
-def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take) -> list:
-    """Replace ``take``'s markers with one per frame, named ``prefix`` + number."""
-    check_prefix(prefix, len(frames))
+def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take, labels: list[str] | None = None) -> list:
+    """Replace ``take``'s markers with one per frame, named ``prefix`` + number (+ its label, when given)."""
+    labels = labels or [""] * len(frames)
+    check_prefix(prefix, len(frames), max(labels, key=lambda x: len(x.encode()), default=""))
     records, _ = _without(scene, load(scene), take)
     made = []
-    for i, frame in enumerate(frames, start=1):
-        name = f"{prefix}{i:03d}"
+    for i, (frame, label) in enumerate(zip(frames, labels, strict=True), start=1):
+        name = f"{prefix}{i:03d}{label}"
         made.append(scene.timeline_markers.new(name, frame=int(frame)))
         records.append({"name": name, "frame": int(frame), "armature": take[0], "action": take[1]})
     save(scene, records)

@@ -206,7 +206,7 @@ class MOCAPSEG_OT_split_action(
     bl_options = {"REGISTER", "UNDO"}
 
     cut_at: bpy.props.EnumProperty(
-        name="Cut At",
+        name="Split At",
         items=[
             ("MARKERS", "Markers", "Cut at the prefixed markers (detecting first if there are none)"),
             ("DETECT", "Fresh Detection", "Detect boundaries now and cut there, leaving markers alone"),
@@ -225,7 +225,9 @@ class MOCAPSEG_OT_split_action(
         options = {"name_template": out["name_template"], "start_at_one": out["start_at_one"], "nla": out["nla"]}
         cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
         self._seg = None
-        self._run = api.split_steps(obj, cuts, **options) if cuts else self.detect_then_split(context, options)
+        # markers as Detect left them: its detection names each piece's kind and makes its loops cyclic
+        at = (live.detection_at(obj, cuts) or cuts) if cuts else None
+        self._run = api.split_steps(obj, at, **options) if cuts else self.detect_then_split(context, options)
         self._done, self._total = next(self._run)
 
     def detect_then_split(self, context: bpy.types.Context, options: dict[str, object]):
@@ -268,6 +270,64 @@ class MOCAPSEG_OT_clear_markers(bpy.types.Operator):
         return {"FINISHED"}
 
 
+class MOCAPSEG_OT_group_takes(MethodProperties, DetectionProperties, GranularityProperties, bpy.types.Operator):
+    """Give the primitives of every selected armature one set of kinds (a library across takes), and name
+    their markers by it"""
+
+    bl_idname = "mocapseg.group_takes"
+    bl_label = "Group Takes"
+    bl_options = {"REGISTER", "UNDO"}
+
+    marker_prefix: MARKER_PREFIX
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        if not any(o.type == "ARMATURE" for o in context.selected_objects):
+            cls.poll_message_set("Select the armatures whose takes to group")
+            return False
+        return True
+
+    value = ArmatureActionMixin.value
+    settings = ArmatureActionMixin.settings
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        objs = sorted((o for o in context.selected_objects if o.type == "ARMATURE"), key=lambda o: o.name)
+        try:
+            settings, reading = self.settings(context)
+            segs = api.group(objs, settings, scene=context.scene, **reading)
+            prefix = self.value(context, "marker_prefix")
+            for obj, seg in zip(objs, segs, strict=True):
+                api.write_markers(context.scene, seg, prefix, obj)
+                live.remember(obj, seg, settings, reading, context.scene)
+        except ActionError as exc:
+            self.report({"ERROR"}, str(exc))
+            return {"CANCELLED"}
+        active = context.active_object if context.active_object in objs else objs[0]
+        live.show(context, active, segs[objs.index(active)])
+        kinds = len({k for seg in segs for k in seg.kinds.tolist()})
+        self.report({"INFO"}, f"{len(objs)} takes, {sum(len(s.kinds) for s in segs)} primitives, {kinds} kinds")
+        return {"FINISHED"}
+
+
+class MOCAPSEG_OT_select_kind(bpy.types.Operator):
+    """Select the markers of this kind's primitives (and no others)"""
+
+    bl_idname = "mocapseg.select_kind"
+    bl_label = "Select Kind"
+    bl_options = {"INTERNAL", "UNDO"}
+
+    kind: bpy.props.IntProperty(name="Kind")
+
+    def execute(self, context: bpy.types.Context) -> set[str]:
+        result = context.window_manager.mocapseg_result
+        frames = {p.start for p in result.primitives if p.kind == self.kind and p.index > 1}
+        prefix = context.scene.mocapseg.marker_prefix
+        for marker in context.scene.timeline_markers:
+            marker.select = marker.frame in frames and marker.name.startswith(prefix)
+        self.report({"INFO"}, f"Kind {self.kind}: {len(frames)} markers")
+        return {"FINISHED"}
+
+
 class MOCAPSEG_OT_jump_to_frame(bpy.types.Operator):
     """Move the playhead to this primitive's first frame"""
 
@@ -286,6 +346,8 @@ classes = (
     MOCAPSEG_OT_detect_boundaries,
     MOCAPSEG_OT_split_action,
     MOCAPSEG_OT_clear_markers,
+    MOCAPSEG_OT_group_takes,
+    MOCAPSEG_OT_select_kind,
     MOCAPSEG_OT_jump_to_frame,
 )
 register, unregister = bpy.utils.register_classes_factory(classes)

@@ -6,7 +6,7 @@ import textwrap
 
 import bpy
 
-DETECTION = ("method", "merge_angle", "min_length", "cutoff_hz", "filter_order", "variance", "representation")
+DETECTION = ("method", "merge_angle", "min_length", "level", "cutoff_hz", "filter_order", "variance", "representation")
 READING = ("bones", "include_root_location", "fps")
 OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
 #: characters per line of the panel's note
@@ -35,7 +35,9 @@ class MocapsegPanel:
                     body.prop(settings, name)
         col = layout.column(align=True)
         col.operator("mocapseg.detect_boundaries", icon="MARKER_HLT")
+        col.prop(settings, "level", text="Cut At", expand=True)
         col.operator("mocapseg.split_action", icon="ACTION")
+        col.operator("mocapseg.group_takes", icon="GROUP")
         col.operator("mocapseg.clear_markers", icon="X")
         result = context.window_manager.mocapseg_result
         if result.note:  # why the granularity slider changed nothing, wrapped to the sidebar's width
@@ -46,17 +48,22 @@ class MocapsegPanel:
             box = layout.box()
             box.label(text=f"{result.armature}: {result.action}", icon="INFO")
             box.label(text=f"{result.boundaries} boundaries ({result.method}), {result.seconds:.2f} s")
+            if result.repetitions:
+                loops = f", {result.loops} loops" if result.level == "repetition" else ""
+                box.label(text=f"{result.repetitions} repetitions{loops}")
             box.label(text=f"{result.components} components, {result.variance:.0%} variance")
             if result.actions:
                 box.label(text=f"{result.actions} primitive actions made")
             header, body = layout.panel(f"mocapseg_primitives_{self.bl_space_type.lower()}", default_closed=True)
-            header.label(text=f"Primitives ({len(result.primitives)})")
+            noun = "Repetitions and Movements" if result.level == "repetition" else "Primitives"
+            header.label(text=f"{noun} ({len(result.primitives)})")
             if body:
                 self.draw_primitives(body, result, context.scene)
 
     @staticmethod
     def draw_primitives(layout: bpy.types.UILayout, result, scene: bpy.types.Scene) -> None:
-        """One row per primitive: start frame (click to jump there), end, length, strength of its first cut."""
+        """One row per primitive: start frame (click to jump there), end, length, strength of its first cut,
+        its kind (click to select the markers of that kind), its repetition and whether that is a loop."""
         fps = scene.render.fps / scene.render.fps_base
         prefix = scene.mocapseg.marker_prefix
         col = layout.column(align=True)
@@ -66,6 +73,9 @@ class MocapsegPanel:
             row.operator("mocapseg.jump_to_frame", text=f"{name}  {item.start}").frame = item.start
             row.label(text=f"to {item.end}, {(item.end - item.start) / fps:.2f} s")
             row.label(text="" if item.strength < 0 else f"{item.strength:.0f}°")
+            row.operator("mocapseg.select_kind", text=f"k{item.kind}").kind = item.kind
+            icon = "FILE_REFRESH" if item.loop else "NONE"
+            row.label(text=f"r{item.repetition}" if item.repetition else "", icon=icon)
         if len(result.primitives) > LISTED:
             col.label(text=f"… and {len(result.primitives) - LISTED} more")
 

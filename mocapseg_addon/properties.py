@@ -15,6 +15,7 @@ from . import live
 LABELS = {
     "method": {"hcc+": "HCC+", "hcc": "HCC (paper)", "velocity": "Velocity", "curvature": "Curvature"},
     "representation": {"quaternion": "Quaternions", "euler": "Euler Angles"},
+    "level": {"primitive": "Primitives", "repetition": "Repetitions"},
 }
 
 
@@ -82,6 +83,7 @@ class GranularityProperties:
 
     merge_angle: _float("merge_angle")
     min_length: _float("min_length")
+    level: _enum("level")
 
 
 MARKER_PREFIX = bpy.props.StringProperty(
@@ -95,8 +97,9 @@ class OutputProperties:
     marker_prefix: MARKER_PREFIX
     name_template: bpy.props.StringProperty(
         name="Action Names",
-        description="Name of each primitive action; fields: {action}, {index} (from 1), {start}, {end}",
-        default="{action}_prim{index:03d}",
+        description="Name of each primitive action; fields: {action}, {index} (from 1), {start}, {end}, {kind} "
+        "and {repetition} (its number in its bout, 0 when it is not a repetition)",
+        default="{action}_prim{index:03d}_k{kind}",
     )
     start_at_one: bpy.props.BoolProperty(
         name="Start at Frame 1",
@@ -124,6 +127,7 @@ class MocapsegSettings(DetectionProperties, OutputProperties, bpy.types.Property
     method: _enum("method", update=live.method_changed)
     merge_angle: _float("merge_angle", update=live.regranulate)
     min_length: _float("min_length", update=live.regranulate)
+    level: _enum("level", update=live.regranulate)
 
 
 class MocapsegPrimitive(bpy.types.PropertyGroup):
@@ -133,6 +137,9 @@ class MocapsegPrimitive(bpy.types.PropertyGroup):
     start: bpy.props.IntProperty(name="Start")
     end: bpy.props.IntProperty(name="End")
     strength: bpy.props.FloatProperty(name="Strength", description="Degrees; -1 for the take's own start")
+    kind: bpy.props.IntProperty(name="Kind", description="Primitives that look alike share a kind")
+    repetition: bpy.props.IntProperty(name="Repetition", description="Its repetition's number in its bout; 0: none")
+    loop: bpy.props.BoolProperty(name="Loop", description="Its repetition ends in the pose it started from")
 
 
 class MocapsegResult(bpy.types.PropertyGroup):
@@ -144,6 +151,9 @@ class MocapsegResult(bpy.types.PropertyGroup):
     armature: bpy.props.StringProperty(name="Armature")
     action: bpy.props.StringProperty(name="Action")
     method: bpy.props.StringProperty(name="Method")
+    level: bpy.props.StringProperty(name="Level")
+    repetitions: bpy.props.IntProperty(name="Repetitions")
+    loops: bpy.props.IntProperty(name="Loops")
     boundaries: bpy.props.IntProperty(name="Boundaries")
     components: bpy.props.IntProperty(name="Components")
     variance: bpy.props.FloatProperty(name="Variance", subtype="FACTOR")

@@ -32,7 +32,12 @@ def _fit(text: str, limit: int) -> str:
     return text.encode()[: max(limit, 0)].decode(errors="ignore")
 
 
-def names(template: str, action: str, pieces: Sequence[tuple[int, int]]) -> tuple[list[str], bool]:
+#: what a piece is when the cuts come without a detection (markers of no kept Detect): no kind known
+UNKNOWN = {"kind": "x", "repetition": 0, "loop": False}
+
+
+def names(template: str, action: str, pieces: Sequence[tuple[int, int]],
+          about: Sequence[dict] | None = None) -> tuple[list[str], bool]:  # fmt: skip
     """The primitives' names, and whether the action's name had to be shortened for them to fit.
 
     When a name would pass Blender's limit, the ``{action}`` part is
@@ -40,8 +45,11 @@ def names(template: str, action: str, pieces: Sequence[tuple[int, int]]) -> tupl
     that is too long by itself is refused.
     """
 
+    about = about or [UNKNOWN] * len(pieces)
+
     def render(base: str) -> list[str]:
-        return [template.format(action=base, index=i, start=a, end=b) for i, (a, b) in enumerate(pieces, start=1)]
+        return [template.format(action=base, index=i, start=a, end=b, kind=x["kind"], repetition=x["repetition"])
+                for i, ((a, b), x) in enumerate(zip(pieces, about, strict=True), start=1)]  # fmt: skip
 
     try:
         made = render(action)
@@ -87,8 +95,14 @@ def steps(
     name_template: str,
     start_at_one: bool,
     nla: bool,
+    about: Sequence[dict] | None = None,
 ) -> Generator[tuple[int, int], None, Primitives]:
     """Make the primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``, in steps.
+
+    ``about``: per piece its ``kind``, ``repetition`` (for the names) and whether it is a ``loop``: a loop
+    becomes a cyclic action over its own frames (``use_frame_range``, ``use_cyclic``), so it plays seamlessly
+    on an NLA strip and in engines that loop clips.  Without it (cuts that come from markers alone) the kind
+    is ``x`` and nothing is cyclic.
 
     Yields ``(done, total)`` after reading each F-curve and after each
     primitive, and returns the primitives.  A split of the same source made
@@ -99,7 +113,9 @@ def steps(
     source = obj.animation_data.action
     cuts = sorted({int(f) for f in frames if first < f < last})
     pieces = list(itertools.pairwise([first, *cuts, last]))
-    primitive_names, shortened = names(name_template, source.name, pieces)
+    if about is None or len(about) != len(pieces):
+        about = [UNKNOWN] * len(pieces)
+    primitive_names, shortened = names(name_template, source.name, pieces, about)
     curves = action_io.all_fcurves(source)
     if not any(len(fc.keyframe_points) for fc in curves):
         raise ActionError(f"action '{source.name}' has no keyframes to split")
@@ -140,6 +156,10 @@ def steps(
             for fc, k, v, added, span in zip(action_io.all_fcurves(action), keys, values, as_added, spans):
                 if len(k):
                     action_io.write_range(fc, k, span[i], a, b, shift, (v[i], v[i + 1]), added)
+            if about[i]["loop"]:
+                action.use_frame_range = True
+                action.frame_start, action.frame_end = a + shift, b + shift
+                action.use_cyclic = True
             made.append(action)
             yield len(curves) + len(made), total
         for track in old_tracks:

@@ -122,7 +122,9 @@ def test_markers_are_core_segment_of_the_same_features(ext, fresh, name: str, op
     got = [m.frame for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)]
     assert len(got) > 0
     np.testing.assert_array_equal(got, expected)
-    assert [m.name for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)][:2] == ["prim_001", "prim_002"]
+    want = ext.core.segment(features, scene_fps(fresh)).kinds
+    names = [m.name for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)][:2]
+    assert names == [f"prim_001_k{want[1]}", f"prim_002_k{want[2]}"]  # the number, and the kind it starts
     result = bpy.context.window_manager.mocapseg_result
     assert (result.armature, result.boundaries) == (obj.name, len(got))
 
@@ -464,7 +466,8 @@ def test_long_names_are_shortened_so_the_index_survives_and_a_second_split_repla
     bpy.ops.mocapseg.split_action(nla=True)
     made = sorted(a.name for a in bpy.data.actions if a.get("mocapseg_source"))
     assert len(made) > 3 and all(len(n.encode()) <= limit for n in made)
-    assert [n[-7:] for n in made] == [f"prim{i:03d}" for i in range(1, len(made) + 1)]
+    numbers = [re.search(r"prim(\d{3})_k\d+$", n) for n in made]
+    assert all(numbers) and [int(m.group(1)) for m in numbers] == list(range(1, len(made) + 1))
     bpy.ops.mocapseg.split_action(nla=True)
     again = sorted(a.name for a in bpy.data.actions if a.get("mocapseg_source"))
     assert again == made  # replaced, not made again as .001

@@ -126,7 +126,8 @@ class Takes(RuleBasedStateMachine):
                                                  "representation", "merge_angle", "min_length")}  # fmt: skip
         seg = self.api.segment(take.obj, bones=panel.bones, include_root_location=panel.include_root_location,
                                fps=panel.fps, **fields)  # fmt: skip
-        return [(f"{PREFIX}{i:03d}", int(f)) for i, f in enumerate(seg.boundary_frames.tolist(), start=1)]
+        labelled = zip(seg.boundary_frames.tolist(), self.api.marker_labels(seg), strict=True)
+        return [(f"{PREFIX}{i:03d}{label}", int(f)) for i, (f, label) in enumerate(labelled, start=1)]
 
     def slider_moved(self) -> None:
         """The panel re-cuts the active take's Detect when it still describes the take, else changes nothing."""

@@ -129,7 +129,7 @@ def test_no_primitive_is_shorter_than_min_length_and_at_equals_a_fresh_run(take,
     np.testing.assert_array_equal(again.boundaries, short.boundaries)
     np.testing.assert_array_equal(again.strengths, short.strengths)
     assert again.settings == short.settings
-    with pytest.raises(ValueError, match="only merge_angle and min_length"):
+    with pytest.raises(ValueError, match="only merge_angle, min_length and level"):
         seg.at(cutoff_hz=2.0)
 
 

@@ -1,0 +1,93 @@
+"""Kinds, repetitions and loops in a real (headless) Blender, on a real walk imported with Blender's importer."""
+
+from __future__ import annotations
+
+import re
+
+import bpy
+import numpy as np
+import pytest
+from test_extension import reference_features, scene_fps
+
+from blender_helpers import import_bvh, markers
+
+
+def test_cut_at_repetitions_comes_from_the_cache_and_names_kinds_and_repetitions(ext, fresh, monkeypatch) -> None:
+    obj = import_bvh("12_01.bvh")
+    features, first = reference_features(ext, obj)
+    reads = []
+    pose_features = ext.mocapseg_addon.pose_features
+    read = pose_features.read_steps
+    monkeypatch.setattr(pose_features, "read_steps", lambda *a, **k: reads.append(1) or read(*a, **k))
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    prims = ext.core.segment(features, scene_fps(fresh))
+    names = [n for n, _ in sorted(markers(fresh), key=lambda m: m[1])]
+    assert names == [f"prim_{i:03d}_k{k}" for i, k in enumerate(prims.kinds[1:].tolist(), start=1)]
+    fresh.mocapseg.level = "repetition"
+    assert len(reads) == 1  # the level switch read no F-curve
+    want = prims.at(level="repetition")
+    assert want.repetitions.max() >= 2  # the walk's gait cycles
+    got = sorted(markers(fresh), key=lambda m: m[1])
+    assert [f for _, f in got] == (want.boundaries + first).tolist()
+    numbered = [n for n, _ in got if re.search(r"_r\d+$", n)]
+    assert len(numbered) == int((want.repetitions[1:] > 0).sum())
+    result = bpy.context.window_manager.mocapseg_result
+    assert result.level == "repetition" and result.repetitions == int((want.repetitions > 0).sum())
+    assert [p.repetition for p in result.primitives] == want.repetitions.tolist()
+    # clicking a kind selects its markers and no others
+    kind = int(want.kinds[1])
+    bpy.ops.mocapseg.select_kind(kind=kind)
+    chosen = {m.frame for m in fresh.timeline_markers if m.select}
+    assert chosen == {p.start for p in result.primitives if p.kind == kind and p.index > 1}
+    fresh.mocapseg.level = "primitive"
+    assert sorted(f for _, f in markers(fresh)) == (prims.boundaries + first).tolist() and len(reads) == 1
+
+
+def test_a_loop_splits_into_a_cyclic_action_that_is_the_source_and_does_not_jump_where_it_wraps(ext, fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    source = obj.animation_data.action
+    features, first = reference_features(ext, obj)
+    seg = ext.mocapseg_addon.api.segment(obj, level="repetition")
+    assert seg.loops.any()
+    made = ext.mocapseg_addon.api.split(obj, seg)
+    assert len(made) == len(seg.segments)
+    assert all(f"_k{k}" in a.name for a, k in zip(made, seg.kinds.tolist(), strict=True))
+    curves = {(fc.data_path, fc.array_index): fc for fc in ext.mocapseg_addon.action_io.all_fcurves(source)}
+    for action, (a, b), loop in zip(made, seg.segment_frames, seg.loops.tolist(), strict=True):
+        assert action.use_cyclic == loop and action.use_frame_range == loop
+        if not loop:
+            continue
+        assert (round(action.frame_start), round(action.frame_end)) == (a, b)
+        for fc in ext.mocapseg_addon.action_io.all_fcurves(action):
+            want = curves[(fc.data_path, fc.array_index)]
+            assert all(abs(fc.evaluate(f) - want.evaluate(f)) < 1e-5 for f in range(a, b + 1))
+        # played as a cycle, the pose where it wraps (its last frame is its first again) moves no more than
+        # LOOP_STEPS frames of its own motion do, in the filtered poses the take was segmented on
+        rows = seg.trajectory[a - first : b - first + 1]
+        step = np.linalg.norm(np.diff(rows, axis=0), axis=1).mean()
+        assert np.linalg.norm(rows[-1] - rows[0]) <= ext.core.repetitions.LOOP_STEPS * step
+        # and on the raw rotations it is within a few of them (a real walk's cycles never close exactly)
+        raw = features[a - first : b - first + 1]
+        assert np.linalg.norm(raw[-1] - raw[0]) <= 8 * np.linalg.norm(np.diff(raw, axis=0), axis=1).mean()
+
+
+def test_group_takes_gives_the_takes_one_set_of_kinds_and_refuses_another_skeleton(ext, fresh) -> None:
+    first = import_bvh("12_01.bvh")
+    second = import_bvh("12_01.bvh")  # the same walk imported again: another armature, another action
+    for obj in (first, second):
+        obj.select_set(True)
+    assert bpy.ops.mocapseg.group_takes() == {"FINISHED"}
+    records = fresh["mocapseg_marker_records"]
+    assert {r["armature"].name for r in records} == {first.name, second.name}
+    names = [sorted((r["frame"], r["name"]) for r in records if r["armature"] == o) for o in (first, second)]
+    assert names[0] == names[1] and all(re.fullmatch(r"prim_\d{3}_k\d+", n) for _, n in names[0])
+    alone = ext.core.segment(reference_features(ext, first)[0], scene_fps(fresh))
+    assert len(names[0]) == alone.boundaries.size
+    # another skeleton cannot share the kinds: refused, and the markers stay as they were
+    other = import_bvh("10_01.bvh")
+    for obj in (first, second, other):
+        obj.select_set(True)
+    before = markers(fresh)
+    with pytest.raises(RuntimeError, match="cannot be grouped"):
+        bpy.ops.mocapseg.group_takes()
+    assert markers(fresh) == before

@@ -1,0 +1,129 @@
+"""Kinds and repetitions: alike primitives share a kind, and a repeated pattern of kinds is cut once a cycle."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+import pytest
+
+from mocapseg import core
+from mocapseg.core import kinds, repetitions
+
+FPS = 60.0
+
+
+def cycles(poses, count: int, frames: int = 40, tempo=None, lead: int = 45, seed: int = 0):
+    """``count`` repetitions of minimum-jerk movements through ``poses`` and back to the first, each movement
+    ``frames`` long times its repetition's ``tempo``; resting ``lead`` frames at both ends (0.75 s: a pause).
+    Returns the features, each repetition's first frame and the last one's end."""
+    rng = np.random.default_rng(seed)
+    poses = np.asarray(poses, dtype=float)
+    tempo = np.ones(count) if tempo is None else np.asarray(tempo, dtype=float)
+    parts, starts, t = [np.repeat(poses[:1], lead, axis=0)], [], lead
+    for k in range(count):
+        starts.append(t)
+        for p0, p1 in itertools.pairwise([*poses, poses[0]]):
+            n = round(frames * tempo[k])
+            s = np.linspace(0, 1, n, endpoint=False)
+            tau = 10 * s**3 - 15 * s**4 + 6 * s**5
+            parts.append(p0 + tau[:, None] * (p1 - p0))
+            t += n
+    parts.append(np.repeat(poses[:1], lead, axis=0))
+    X = np.concatenate(parts)
+    return X + rng.normal(scale=1e-4, size=X.shape), np.array(starts), t
+
+
+TRIANGLE = [[0, 0, 0, 0], [1, 0, 0.2, 0], [0.3, 1, 0, 0.4]]
+
+
+def test_a_repeated_cycle_is_cut_once_per_repetition_with_the_right_count():
+    tempo = 1 + 0.15 * np.sin(np.arange(7))
+    X, starts, end = cycles(TRIANGLE, 7, tempo=tempo)
+    seg = core.segment(X, FPS, level="repetition")
+    reps = [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+    assert seg.repetitions[seg.repetitions > 0].tolist() == list(range(1, 8))
+    assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
+    found = np.array([a for a, _ in reps] + [reps[-1][1]])
+    assert np.abs(found - np.array([*starts, end])).max() <= 0.1 * FPS
+    # at the primitive level the same take has three primitives a repetition, each knowing its repetition
+    prim = seg.at(level="primitive")
+    inside = prim.repetitions > 0
+    assert inside.sum() == 21
+    assert np.bincount(prim.repetitions[inside]).tolist()[1:] == [3] * 7
+    assert len(set(prim.kinds[inside].tolist())) == 3
+
+
+def test_the_level_switch_comes_from_the_cache_and_equals_segmenting_again():
+    X, _, _ = cycles(TRIANGLE, 5)
+    seg = core.segment(X, FPS)
+    switched = seg.at(level="repetition")
+    fresh = core.segment(X, FPS, level="repetition")
+    assert switched.trajectory is seg.trajectory
+    np.testing.assert_array_equal(switched.boundaries, fresh.boundaries)
+    np.testing.assert_array_equal(switched.kinds, fresh.kinds)
+    np.testing.assert_array_equal(seg.at(level="primitive").boundaries, seg.boundaries)
+    with pytest.raises(ValueError, match="level"):
+        seg.at(level="phrase")
+
+
+def test_kinds_do_not_depend_on_tempo_or_on_the_order_of_the_takes():
+    slow, _, _ = cycles(TRIANGLE, 4, frames=40)
+    fast, _, _ = cycles(TRIANGLE, 6, frames=28)
+    other, _, _ = cycles([[0, 0, 0, 0], [0, 0, 1, 1], [1, 1, 0, 0]], 3, frames=35)
+    takes = [(X, core.segment(X, FPS)) for X in (slow, fast, other)]
+    found = core.group(takes)
+    # the same three movements at two tempos: the same three kinds, in the same order
+    kinds_of = [k[1:-1] for k in found]  # without the resting start and end
+    assert kinds_of[0][:3].tolist() == kinds_of[1][:3].tolist()
+    assert set(kinds_of[0].tolist()) == set(kinds_of[1].tolist())
+    assert not set(kinds_of[2].tolist()) & set(kinds_of[0].tolist())
+    shuffled = core.group([takes[2], takes[0], takes[1]])
+
+    def same_pairs(labels: list[np.ndarray]) -> np.ndarray:
+        flat = np.concatenate(labels)
+        return flat[:, None] == flat[None, :]
+
+    np.testing.assert_array_equal(same_pairs(found), same_pairs([shuffled[1], shuffled[2], shuffled[0]]))
+
+
+def test_group_refuses_takes_of_different_skeletons_with_a_clear_message():
+    a, _, _ = cycles(TRIANGLE, 3)
+    b = np.hstack([a, a[:, :1]])
+    with pytest.raises(ValueError, match="same feature columns"):
+        core.group([(a, core.segment(a, FPS)), (b, core.segment(b, FPS))])
+    with pytest.raises(ValueError, match="features it was made from"):
+        core.group([(b, core.segment(a, FPS))])
+    assert core.group([]) == []
+
+
+def test_a_cycle_that_comes_back_is_a_loop_and_one_that_drifts_is_not():
+    t = np.linspace(0, 2 * np.pi, 121)
+    circle = np.column_stack([np.cos(t), np.sin(t), 0 * t])
+    assert repetitions.is_loop(circle)
+    drift = circle + np.column_stack([0 * t, 0 * t, t / 2])
+    assert not repetitions.is_loop(drift)
+    X, _, _ = cycles(TRIANGLE, 5)
+    seg = core.segment(X, FPS, level="repetition")
+    assert seg.loops[seg.repetitions > 0].all()
+
+
+def test_a_period_whose_halves_are_alike_is_read_at_its_full_length():
+    # four primitives a cycle, the first and third alike (kinds A B A B), told apart by their paths
+    D = np.full((16, 16), 0.6)
+    for i, j in itertools.product(range(16), repeat=2):
+        if (i - j) % 4 == 0:
+            D[i, j] = 0.02
+        elif (i - j) % 2 == 0:
+            D[i, j] = 0.2
+    assert repetitions._period(D, 0, 2, 8, 8) == 4
+    D[(np.arange(16)[:, None] - np.arange(16)) % 2 == 0] = 0.05
+    assert repetitions._period(D, 0, 2, 8, 8) == 2
+
+
+def test_paths_sample_each_segment_at_the_same_moments_whatever_its_length():
+    Y = np.arange(101, dtype=float)[:, None] * [1.0, 2.0]
+    P = kinds.paths(Y, [(0, 100), (10, 17)])
+    assert P.shape == (2, kinds.POINTS * 2)
+    np.testing.assert_allclose(P[0].reshape(-1, 2)[:, 0], np.linspace(0, 100, kinds.POINTS))
+    np.testing.assert_allclose(P[1].reshape(-1, 2)[[0, -1], 0], [10, 17])

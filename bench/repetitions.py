@@ -306,7 +306,7 @@ def regimes_text() -> str:
                      for r in REGIMES)  # fmt: skip
 
 
-def tolerance_table(values: tuple[float, ...] = (0.3, 0.45, 0.6)) -> str:
+def tolerance_table(values: tuple[float, ...] = (0.3, 0.35, 0.45, 0.6)) -> str:
     """How the kinds' tolerance was chosen: each value's ARI per person and its worst phase-free F1 over the
     repeated-work tuning seeds."""
     takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}

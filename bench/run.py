@@ -24,6 +24,7 @@ from pathlib import Path
 
 import labels
 import numpy as np
+import repetitions
 import ruptures
 import speed
 import synthetic
@@ -302,6 +303,10 @@ def plots(f1: dict[str, dict[str, float]], scaling: list[tuple[int, float]], per
     plt.close(fig)
 
 
+def seeds(values: tuple[int, ...]) -> str:
+    return ", ".join(map(str, values))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="scaling up to 10^5 rows only")
@@ -315,6 +320,10 @@ def main() -> None:
     regimes = regime_table(evaluation)
     ablation = ablation_table(evaluation)
     tuning_text = tune_hccplus.report()
+    repeated = repetitions.synthetic_table()
+    walks = repetitions.gait_table()
+    kinds_text = repetitions.kinds_table()
+    kinds_tuning = repetitions.tolerance_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -378,6 +387,41 @@ seeds, the one whose worse person scores best wins. Leave one person out: chosen
 on the other:
 
 {tuning_text}
+## Repetitions, kinds and loops
+
+`bench/repetitions.py`. **Semi-synthetic repeated work** (`repetitions.generate`), evaluation seeds
+{seeds(repetitions.EVAL_SEEDS)} per regime (constants chosen on seeds {seeds(repetitions.TUNE_SEEDS)}): real poses of
+every skeleton in `tests/data`, cycles of minimum-jerk movements repeated 3-30 times, the tempo drifting by
+up to ±20 % over a bout and the amplitude by ±10 % per repetition, neighbouring movements overlapping
+by up to 30 %, bouts separated by pauses or by a direct change of pattern, non-repeated movements
+between them, noise. Truth: each repetition's start and the last one's end, and both ends of each
+non-repeated movement. F1 at a quarter of the take's median repetition (0.1-1/3 s): strict, and
+phase-free (each bout's cuts may move by one offset of up to half a repetition); "at 1/3 s" is
+phase-free at 1/3 s; chance: the same cuts circularly shifted (strict, 20 draws); "count exact": the
+share of bouts whose number of repetitions is found exactly. The other columns are each method's
+phase-free F1 with its cuts read as repetition cuts; *periodicity*: the period from the
+autocorrelation of the reduced trajectory, cuts one period apart at its slowest phase.
+
+{repetitions.regimes_text()}
+
+{repeated}
+
+**Gait cycles of real walks** (the walks in `tests/data`): the truth is where the left foot comes down
+(forward kinematics of the BVH, `dev/kinematics.py`; the method never sees positions), inside the
+walking part; phase-free F1 at a quarter of the median cycle.
+
+{walks}
+
+**Kinds against people**: the adjusted Rand index between `core.group`'s kinds of the labelled
+segments and the labels' names, pooled over each person's takes and over both, beside k-means on each
+segment's start pose, end pose and direction (standardised) given the true number of kinds.
+
+{kinds_text}
+
+How the kinds' tolerance was chosen (ARI per person, worst regime phase-free F1 on the tuning seeds):
+
+{kinds_tuning}
+
 ## Real takes without labels
 
 Every file in `tests/data/` (120 fps). Stability: F1 between the boundaries (in seconds, tolerance

@@ -28,9 +28,9 @@ from scipy.spatial.distance import pdist, squareform
 #: moments each primitive's path is sampled at
 POINTS = 8
 #: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
-#: chosen by the worse of the two labelled pick-and-place people among the values that keep the repeated-work
-#: generator's tuning seeds at their best (bench/repetitions.py)
-TOLERANCE = 0.45
+#: the value whose worse labelled pick-and-place person scores best among those whose worst repeated-work
+#: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``)
+TOLERANCE = 0.35
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1
 #: leaders gather paths within this share of the tolerance before the linkage

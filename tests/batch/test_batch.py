@@ -364,7 +364,7 @@ def test_the_readme_batch_lines_run_as_written(tmp_path) -> None:
     section = text[text.index("## Batch") :]
     block = section[section.index("```sh") + 5 : section.index("```", section.index("```sh") + 5)]
     lines = [line.split()[1:] for line in block.splitlines() if line.startswith(".venvs/dev/bin/python -m")]
-    assert len(lines) == 2
+    assert len(lines) == 3
     (tmp_path / "takes").mkdir()
     (tmp_path / "more").mkdir()
     for name in ("12_01", "13_32"):
@@ -377,3 +377,32 @@ def test_the_readme_batch_lines_run_as_written(tmp_path) -> None:
     assert set(rows(tmp_path / "out")) == {"12_01", "13_32", "take"}  # a file given by itself: its name
     assert strict(tmp_path / "out" / "12_01.json")["parameters"]["method"] == "hcc"
     assert (tmp_path / "clips" / "13_32.gltf").exists() and (tmp_path / "clips" / "13_32.fbx").exists()
+    assert strict(tmp_path / "reps" / "12_01.json")["level"] == "repetition"
+    assert set(strict(tmp_path / "reps" / "library.json")["takes"]) == {"12_01", "13_32"}
+
+
+def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
+    takes = tmp_path / "takes"
+    takes.mkdir()
+    for name in ("12_01", "131_01", "131_02"):
+        shutil.copy(DATA / f"{name}.bvh", takes / f"{name}.bvh")
+    out = tmp_path / "out"
+    proc = run_module("--jobs", "2", "--level", "repetition", "--library", "--out", str(out), str(takes))
+    assert proc.returncode == 0, proc.stderr
+    walk = strict(out / "12_01.json")
+    assert walk["level"] == "repetition"
+    n = len(walk["segments"])
+    assert len(walk["kinds"]) == len(walk["repetitions"]) == len(walk["loops"]) == len(walk["bouts"]) == n
+    assert max(walk["repetitions"]) >= 2
+    table = rows(out)
+    assert int(table["12_01"]["repetitions"]) == sum(1 for r in walk["repetitions"] if r) >= 2
+    assert int(table["12_01"]["loops"]) == sum(1 for r, loop in zip(walk["repetitions"], walk["loops"]) if r and loop)
+    library = strict(out / "library.json")
+    assert set(library["takes"]) == {"12_01", "131_01", "131_02"}
+    sizes = {name: len(strict(out / f"{name}.json")["segments"]) for name in library["takes"]}
+    assert {k: len(v) for k, v in library["takes"].items()} == sizes
+    assert sum(k["count"] for k in library["kinds"]) == sum(sizes.values())
+    for kind in library["kinds"]:
+        rep = kind["representative"]
+        assert library["takes"][rep["take"]][rep["segment"]] == kind["kind"]
+        assert sum(len(v) for v in kind["takes"].values()) == kind["count"]

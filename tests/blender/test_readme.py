@@ -32,10 +32,13 @@ def test_the_api_snippet_runs_after_the_install_command(extension_zip, tmp_path)
         "import bpy\n"
         f"bpy.ops.import_anim.bvh(filepath={str(DATA / '131_03.bvh')!r}, update_scene_fps=True)\n"
     )
-    check = "\nprint('made', len(actions), 'from', seg.boundaries.size, 'and', coarser.boundaries.size)\n"
+    check = ("\nprint('made', len(actions), 'from', seg.boundaries.size, 'and', coarser.boundaries.size)"
+             "\nprint('loops', len(loops), len(reps.segments), len(library[0].kinds), len(seg.kinds))\n")
     proc = subprocess.run([sys.executable, "-c", take + snippet + check], cwd=tmp_path, env=env,
                           capture_output=True, text=True)  # fmt: skip
     assert proc.returncode == 0, proc.stderr[-2000:]
     shutil.rmtree(tmp_path / "user")  # the installed extension and its scipy: hundreds of MB
     made, fine, coarse = (int(x) for x in re.findall(r"made (\d+) from (\d+) and (\d+)", proc.stdout)[0])
     assert made == coarse + 1 and 0 < coarse < fine
+    pieces, segments, grouped, kinds = (int(x) for x in re.findall(r"loops (\d+) (\d+) (\d+) (\d+)", proc.stdout)[0])
+    assert pieces == segments and grouped == kinds == fine + 1

@@ -128,6 +128,7 @@ def take(job: dict, mocapseg) -> dict:
         "frames": seg.frames,
         "frame_range": [seg.first_frame, seg.first_frame + seg.frames - 1],
         "parameters": {**seg.settings.to_dict(), "merge_angle": seg.settings.angle, **job["read"], **output},
+        "cutoff_used": seg.cutoff_hz,
         "boundaries": {
             "frames": seg.boundary_frames.tolist(),
             "seconds": [b / rate for b in seg.boundaries.tolist()],

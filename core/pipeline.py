@@ -42,6 +42,9 @@ class Segmentation:
     #: HCC's or HCC+'s level of every row (cosine distance, see :func:`core.hcc.levels`); None for the baselines
     levels: np.ndarray | None = field(default=None, repr=False)
     first_frame: int = 0
+    #: the low-pass cutoff used (Hz): ``settings.cutoff_hz``, or for HCC+ at least :data:`TEMPO_FACTOR` x the
+    #: take's own tempo (:func:`cutoff_for`)
+    cutoff_hz: float = 0.0
     #: the principal components the trajectory is in (components x feature columns), for kinds across takes
     basis: np.ndarray | None = field(default=None, repr=False)
     #: the kinds :func:`core.group` gave this take's primitives, with the primitive boundaries they were given
@@ -184,6 +187,34 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
     return keep
 
 
+#: HCC+ filters a take at no less than this many times its tempo (the peak of its power spectrum above
+#: :data:`TEMPO_FLOOR_HZ`): a cutoff must not remove the motion's own rhythm, such as beating eggs at four
+#: beats a second.  Real takes and the benches' peak at 0.2-0.7 Hz (bench/repetitions.py), where the
+#: default 3 Hz holds
+TEMPO_FACTOR = 1.5
+TEMPO_FLOOR_HZ = 0.2
+
+
+def tempo(X: np.ndarray, fps: float) -> float:
+    """The take's tempo: the frequency (Hz) of the peak of its columns' summed power spectrum above
+    :data:`TEMPO_FLOOR_HZ` (a Hann window against the edges); 0 for takes too short to have one."""
+    if len(X) < 8:
+        return 0.0
+    Y = (X - X.mean(axis=0)) * np.hanning(len(X))[:, None]
+    power = (np.abs(np.fft.rfft(Y, axis=0)) ** 2).sum(axis=1)
+    f = np.fft.rfftfreq(len(X), 1.0 / fps)
+    above = f > TEMPO_FLOOR_HZ
+    return float(f[above][np.argmax(power[above])]) if above.any() else 0.0
+
+
+def cutoff_for(X: np.ndarray, fps: float, settings: Settings) -> float:
+    """The cutoff a take is filtered at: the setting's, raised for HCC+ to :data:`TEMPO_FACTOR` x the take's
+    tempo when that is higher (below 0.45 x the frame rate); the paper's methods keep the setting's."""
+    if settings.method != "hcc+":
+        return settings.cutoff_hz
+    return max(settings.cutoff_hz, min(TEMPO_FACTOR * tempo(X, fps), 0.45 * fps))
+
+
 def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray,
                grouped: tuple[np.ndarray, np.ndarray] | None = None) -> dict[str, np.ndarray]:  # fmt: skip
     """The boundaries, strengths, kinds, bouts, repetition numbers and loops of a take at ``level``, from its
@@ -223,7 +254,9 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     # channels that never change carry no motion (CMU files hold many): they
     # would filter to themselves and add no variance, so they are left out
     moving = np.flatnonzero((X != X[0]).any(axis=0))
-    filtered = lowpass(X[:, moving] if moving.size else X[:, :1], fps, settings.cutoff_hz, settings.filter_order)
+    columns = X[:, moving] if moving.size else X[:, :1]
+    cutoff = cutoff_for(columns, fps, settings)
+    filtered = lowpass(columns, fps, cutoff, settings.filter_order)
     t1 = time.perf_counter()
     reduction = reduce(filtered, settings.variance)
     basis = np.zeros((reduction.components, X.shape[1]))
@@ -235,6 +268,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     t4 = time.perf_counter()
     return Segmentation(
         **cut,
+        cutoff_hz=cutoff,
         frames=X.shape[0],
         fps=fps,
         settings=settings,

@@ -127,3 +127,22 @@ def test_paths_sample_each_segment_at_the_same_moments_whatever_its_length():
     assert P.shape == (2, kinds.POINTS * 2)
     np.testing.assert_allclose(P[0].reshape(-1, 2)[:, 0], np.linspace(0, 100, kinds.POINTS))
     np.testing.assert_allclose(P[1].reshape(-1, 2)[[0, -1], 0], [10, 17])
+
+
+def test_a_fast_rhythm_is_not_filtered_away():
+    # a reach, then beating at four beats a second for six seconds, then back: at 3 Hz the beats would shrink
+    # to a twentieth and read as the body at rest (6 cuts in all); HCC+ filters above the take's own tempo
+    rng = np.random.default_rng(0)
+    s = np.linspace(0, 1, 60)
+    tau = 10 * s**3 - 15 * s**4 + 6 * s**5
+    reach = np.column_stack([tau, 0.5 * tau, 0 * tau])
+    t = np.arange(int(6 * FPS)) / FPS
+    beats = reach[-1] + np.column_stack([0.15 * np.sin(8 * np.pi * t), 0.1 * (1 - np.cos(8 * np.pi * t)), 0 * t])
+    X = np.vstack([np.repeat(reach[:1], 45, axis=0), reach, beats, reach[::-1], np.repeat(reach[:1], 45, axis=0)])
+    X += rng.normal(scale=2e-3, size=X.shape)
+    seg = core.segment(X, FPS)
+    assert seg.cutoff_hz == pytest.approx(1.5 * 4.0, abs=0.3)
+    assert seg.boundaries.size >= 2 * 24 * 0.9  # about two cuts a beat
+    paper = core.segment(X, FPS, method="hcc")
+    assert paper.cutoff_hz == 3.0  # the paper's method keeps the paper's filter
+    assert core.segment(cycles(TRIANGLE, 5)[0], FPS).cutoff_hz == 3.0  # an everyday tempo keeps 3 Hz

@@ -302,8 +302,23 @@ def synthetic_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
 
 
 def regimes_text() -> str:
-    return "\n".join(f"- *{r.name}*: {r.description}" + (f", {r.fps:g} fps" if r.fps != 60 else "")
-                     for r in REGIMES)  # fmt: skip
+    return "\n".join(f"- *{r.name}*: {r.description}" for r in REGIMES)
+
+
+def phase_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
+    """The two phase rules side by side (strict F1, phase-free F1, counts exact), every regime pooled."""
+    takes = [generate(r, s) for r in REGIMES for s in seeds]
+    rows = ["| phase rule | strict | phase-free | count exact |", "|---|---:|---:|---:|"]
+    kept = core.repetitions.PHASE
+    try:
+        for rule, text in (("start", "where the first full repetition starts (shipped)"),
+                           ("slowest", "the slowest point of the cycle")):  # fmt: skip
+            core.repetitions.PHASE = rule
+            got = score(METHODS[0], takes)
+            rows.append(f"| {text} | {got['strict']:.3f} | {got['free']:.3f} | {got['exact']:.2f} |")
+    finally:
+        core.repetitions.PHASE = kept
+    return "\n".join(rows)
 
 
 def tolerance_table(values: tuple[float, ...] = (0.3, 0.35, 0.45, 0.6)) -> str:
@@ -429,9 +444,9 @@ def _kmeans(points: np.ndarray, k: int, seed: int = 0) -> np.ndarray:
     return best
 
 
-def kinds_scores(recordings: list, features: list[np.ndarray]) -> tuple[float, float]:
+def kinds_scores(recordings: list, features: list[np.ndarray]) -> tuple[float, float, int, int]:
     """ARI of :func:`core.group`'s kinds, and of the k-means baseline given the true number of kinds, over
-    the labelled segments of ``recordings`` pooled."""
+    the labelled segments of ``recordings`` pooled; and how many kinds were found and how many labels."""
     segs = _people_segments(recordings, [core.segment(X, labels.FPS) for X in features])
     found = core.group(list(zip(features, segs, strict=True)))
     truth, ours, index = [], [], []
@@ -453,7 +468,7 @@ def kinds_scores(recordings: list, features: list[np.ndarray]) -> tuple[float, f
     points = np.array(points)
     points = (points - points.mean(0)) / np.maximum(points.std(0), 1e-12)
     baseline = _kmeans(points, len(set(truth)))
-    return adjusted_rand(truth, ours), adjusted_rand(truth, baseline.tolist())
+    return adjusted_rand(truth, ours), adjusted_rand(truth, baseline.tolist()), len(set(ours)), len(set(truth))
 
 
 def kinds_table() -> str:
@@ -464,8 +479,8 @@ def kinds_table() -> str:
     groups = {**labels.people(recordings), "both people": list(range(len(recordings)))}
     for name, idx in groups.items():
         recs = [recordings[i] for i in idx]
-        ours, base = kinds_scores(recs, [feats[i] for i in idx])
-        rows.append(f"| {name} ({len(idx)} takes) | | {ours:.3f} | {base:.3f} |")
+        ours, base, found, true = kinds_scores(recs, [feats[i] for i in idx])
+        rows.append(f"| {name} ({len(idx)} takes) | {found} (labels: {true}) | {ours:.3f} | {base:.3f} |")
     return "\n".join(rows)
 
 
@@ -473,4 +488,5 @@ if __name__ == "__main__":
     print(gait_table())
     print(kinds_table())
     print(synthetic_table())
+    print(phase_table())
     print(tolerance_table())

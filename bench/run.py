@@ -324,6 +324,7 @@ def main() -> None:
     walks = repetitions.gait_table()
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
+    phases = repetitions.phase_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -405,6 +406,10 @@ autocorrelation of the reduced trajectory, cuts one period apart at its slowest 
 {repetitions.regimes_text()}
 
 {repeated}
+
+Which point of the cycle each repetition starts at, every regime pooled:
+
+{phases}
 
 **Gait cycles of real walks** (the walks in `tests/data`): the truth is where the left foot comes down
 (forward kinematics of the BVH, `dev/kinematics.py`; the method never sees positions), inside the

@@ -193,18 +193,26 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
 #: default 3 Hz holds
 TEMPO_FACTOR = 1.5
 TEMPO_FLOOR_HZ = 0.2
+#: ... and a rhythm's band (within a tenth of its frequency) is this many times the spectrum's median power:
+#: noise, whose spectrum is flat, has no tempo
+TEMPO_PROMINENCE = 10.0
 
 
 def tempo(X: np.ndarray, fps: float) -> float:
     """The take's tempo: the frequency (Hz) of the peak of its columns' summed power spectrum above
-    :data:`TEMPO_FLOOR_HZ` (a Hann window against the edges); 0 for takes too short to have one."""
+    :data:`TEMPO_FLOOR_HZ` (a Hann window against the edges), when it stands out of the spectrum
+    (:data:`TEMPO_PROMINENCE`: a rhythm, not noise's flat spectrum); else 0."""
     if len(X) < 8:
         return 0.0
     Y = (X - X.mean(axis=0)) * np.hanning(len(X))[:, None]
     power = (np.abs(np.fft.rfft(Y, axis=0)) ** 2).sum(axis=1)
     f = np.fft.rfftfreq(len(X), 1.0 / fps)
     above = f > TEMPO_FLOOR_HZ
-    return float(f[above][np.argmax(power[above])]) if above.any() else 0.0
+    if not above.any() or power[above].sum() <= 0:
+        return 0.0
+    peak = float(f[above][np.argmax(power[above])])
+    band = above & (np.abs(f - peak) <= 0.1 * peak)
+    return peak if power[band].mean() >= TEMPO_PROMINENCE * float(np.median(power[above])) else 0.0
 
 
 def cutoff_for(X: np.ndarray, fps: float, settings: Settings) -> float:

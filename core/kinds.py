@@ -12,8 +12,8 @@ from another.
 
 Complete linkage is quadratic, so near-identical paths (repeated work holds
 many) are first gathered into leaders a quarter of the tolerance apart, and
-the linkage runs over the leaders: 10,000 primitives group in about a second
-(bench/speed.py).  The paths are visited in an order fixed by their values,
+the linkage runs over the leaders: 10,000 primitives group in 2.5 s on a busy
+2-core machine, 25 MB at the peak (bench/speed.py).  The paths are visited in an order fixed by their values,
 so the kinds do not depend on the order of the takes.
 """
 

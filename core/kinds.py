@@ -23,7 +23,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from scipy.cluster import hierarchy
-from scipy.spatial.distance import pdist, squareform
+from scipy.spatial.distance import pdist
 
 #: moments each primitive's path is sampled at
 POINTS = 8
@@ -122,21 +122,19 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     return number[raw]
 
 
-def dissimilarity(P: np.ndarray) -> np.ndarray:
-    """The square matrix of :func:`cluster`'s dissimilarities between the paths ``P`` (one take's)."""
+def apart(P: np.ndarray, lag: int) -> np.ndarray:
+    """:func:`cluster`'s dissimilarity between each path of ``P`` (one take's, in order) and the one ``lag``
+    after it (``len(P) - lag`` values): what a repetition's period is read from, without the whole matrix."""
+    if not 0 < lag < len(P):
+        return np.empty(0)
     size = _sizes_for_distance(P)
-    return squareform(_dissimilarities(P, size)) if len(P) > 1 else np.zeros((len(P), len(P)))
+    return np.linalg.norm(P[lag:] - P[:-lag], axis=1) / np.maximum(size[lag:], size[:-lag])
 
 
 def _sizes_for_distance(P: np.ndarray) -> np.ndarray:
     """Each path's size as the dissimilarities divide by: at least :data:`FLOOR` of the median, as a norm."""
     size = sizes(P)
     return np.maximum(size, max(FLOOR * float(np.median(size)), 1e-300)) * np.sqrt(POINTS)
-
-
-def of(Z: np.ndarray, segments: Sequence[tuple[int, int]], tolerance: float | None = None) -> np.ndarray:
-    """The kinds of one take's segments, from its reduced trajectory ``Z``."""
-    return cluster(paths(Z, segments), tolerance)
 
 
 def shared_axes(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float) -> np.ndarray:

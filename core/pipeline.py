@@ -228,9 +228,10 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
     """The boundaries, strengths, kinds, bouts, repetition numbers and loops of a take at ``level``, from its
     primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those primitives)."""
     prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
+    paths = kinds.paths(Z, prims)
     same = grouped is not None and np.array_equal(grouped[0], rows)
-    kind = grouped[1] if same else kinds.of(Z, prims)
-    found = repetitions.level(Z, prims, kind, strengths)
+    kind = grouped[1] if same else kinds.cluster(paths)
+    found = repetitions.level(Z, prims, kind, strengths, paths)
     if level == "primitive":
         spread = {k: np.repeat(v, found.count) for k, v in
                   (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip

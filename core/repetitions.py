@@ -78,13 +78,14 @@ def _repeats(kinds: np.ndarray, period: int) -> np.ndarray:
     return out
 
 
-def _period(D: np.ndarray, first: int, period: int, count: int, max_period: int) -> int:
-    """The period of a bout found at ``period``: a multiple of it when the primitives one multiple apart are
-    far more alike (:data:`HALVING`) than those one period apart, as in a cycle whose two halves are alike."""
-    span = range(first, first + period * count)
+def _period(P: np.ndarray, first: int, period: int, count: int, max_period: int) -> int:
+    """The period of a bout found at ``period`` (its primitives' paths ``P``, :func:`core.kinds.paths`): a
+    multiple of it when the primitives one multiple apart are far more alike (:data:`HALVING`) than those one
+    period apart, as in a cycle whose two halves are alike."""
+    end = first + period * count
 
     def unlike(lag: int) -> float:
-        return float(np.mean([D[j, j + lag] for j in span if j + lag < span.stop]))
+        return float(np.mean(_kinds.apart(P, lag)[first : end - lag]))
 
     lags = [period * m for m in range(2, max_period // period + 1) if period * count >= 2 * period * m]
     if not lags:
@@ -126,12 +127,12 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, rests: np.ndarray, taken: np.nd
     return reps
 
 
-def bouts(kinds: np.ndarray, rows: np.ndarray, D: np.ndarray, rests: np.ndarray, slowness: np.ndarray, *,
+def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, rests: np.ndarray, slowness: np.ndarray, *,
           min_repeats: int = MIN_REPEATS, max_period: int = MAX_PERIOD) -> list[list[tuple[int, int]]]:  # fmt: skip
     """The bouts of a take's primitives, each a list of repetitions (primitive ranges [a, b)), in take order.
 
-    ``kinds`` per primitive; ``rows``: each primitive's first row and, last, the take's last; ``D``: the
-    primitives' dissimilarities (:func:`core.kinds.dissimilarity`); ``rests[j]``: whether a rest lies before
+    ``kinds`` per primitive; ``rows``: each primitive's first row and, last, the take's last; ``P``: the
+    primitives' paths (:func:`core.kinds.paths`); ``rests[j]``: whether a rest lies before
     primitive j; ``slowness``: the body's speed where each primitive starts, for the phase."""
     kinds = np.asarray(kinds, dtype=np.int64)
     work = kinds.copy()
@@ -156,7 +157,7 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, D: np.ndarray, rests: np.ndarray,
                 options.append((float(np.mean(slowness[i + q + p * np.arange(rq)])), q, rq))
         _, q, r = min(options)
         first = i + q
-        period = _period(D, first, p, r, max_period)
+        period = _period(P, first, p, r, max_period)
         r = r * p // period
         reps = _extend(kinds, rows, rests, taken, [(first + k * period, first + (k + 1) * period)
                                                    for k in range(r)], period)  # fmt: skip
@@ -168,16 +169,17 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, D: np.ndarray, rests: np.ndarray,
 
 
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
-          loop_steps: float = LOOP_STEPS) -> Level:  # fmt: skip
+          paths: np.ndarray | None = None, loop_steps: float = LOOP_STEPS) -> Level:  # fmt: skip
     """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
-    strengths of the boundaries between them."""
+    strengths of the boundaries between them (``paths``: the primitives' :func:`core.kinds.paths`, when the
+    caller has them)."""
     s = speed(Z)
     m = len(segments)
     rows = np.array([a for a, _ in segments] + ([segments[-1][1]] if m else []), dtype=np.int64)
     rests = np.zeros(m + 1, dtype=bool)
     rests[1:m] = np.asarray(strengths) >= REST_STRENGTH
-    D = _kinds.dissimilarity(_kinds.paths(Z, segments))
-    found = bouts(np.asarray(kinds), rows, D, rests, s[rows[:m]]) if m else []
+    P = _kinds.paths(Z, segments) if paths is None else paths
+    found = bouts(np.asarray(kinds), rows, P, rests, s[rows[:m]]) if m else []
     owner = np.full(m, -1)
     number = np.zeros(m, dtype=np.int64)
     heads = np.zeros(m + 1, dtype=bool)  # heads[j]: a segment of this level starts at primitive j

@@ -110,15 +110,13 @@ def test_a_cycle_that_comes_back_is_a_loop_and_one_that_drifts_is_not():
 
 def test_a_period_whose_halves_are_alike_is_read_at_its_full_length():
     # four primitives a cycle, the first and third alike (kinds A B A B), told apart by their paths
-    D = np.full((16, 16), 0.6)
-    for i, j in itertools.product(range(16), repeat=2):
-        if (i - j) % 4 == 0:
-            D[i, j] = 0.02
-        elif (i - j) % 2 == 0:
-            D[i, j] = 0.2
-    assert repetitions._period(D, 0, 2, 8, 8) == 4
-    D[(np.arange(16)[:, None] - np.arange(16)) % 2 == 0] = 0.05
-    assert repetitions._period(D, 0, 2, 8, 8) == 2
+    rng = np.random.default_rng(0)
+    base = rng.normal(size=(4, kinds.POINTS * 2))
+    base[2] = base[0] + 0.3 * rng.normal(size=base.shape[1])
+    base[3] = base[1] + 0.3 * rng.normal(size=base.shape[1])
+    assert repetitions._period(np.tile(base, (4, 1)), 0, 2, 8, 8) == 4
+    alike = np.tile(base[:2], (8, 1))
+    assert repetitions._period(alike, 0, 2, 8, 8) == 2
 
 
 def test_paths_sample_each_segment_at_the_same_moments_whatever_its_length():

@@ -25,6 +25,8 @@ import numpy as np
 from scipy.cluster import hierarchy
 from scipy.spatial.distance import pdist
 
+from .pca import kept
+
 #: moments each primitive's path is sampled at
 POINTS = 8
 #: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
@@ -148,8 +150,7 @@ def shared_axes(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float)
         )
     scatter = sum(basis.T @ inner @ basis for inner, basis in takes)
     _, power, Vt = np.linalg.svd(scatter, hermitian=True)
-    share = np.cumsum(power) / max(float(power.sum()), 1e-300)
-    k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
+    k, _ = kept(power, variance)
     return Vt[:k].T
 
 

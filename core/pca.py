@@ -34,9 +34,16 @@ def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     total = power.sum()
     if total <= 1e-300:
         return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0, np.zeros((1, X.shape[1])))
-    share = np.cumsum(power) / total
+    k, share = kept(power, variance)
+    # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC
+    return Reduction(np.ascontiguousarray((Vt[:k] @ centred.T).T), k, share, Vt[:k])
+
+
+def kept(power: np.ndarray, variance: float) -> tuple[int, float]:
+    """How many of the components with these variances (largest first) reach ``variance``, and the share
+    they explain."""
+    share = np.cumsum(power) / max(float(power.sum()), 1e-300)
     # the tolerance keeps exact shares (e.g. 0.8 of two equal components) from
     # being missed through rounding
     k = min(int(np.searchsorted(share, variance - 1e-12) + 1), len(power))
-    # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC
-    return Reduction(np.ascontiguousarray((Vt[:k] @ centred.T).T), k, float(share[k - 1]), Vt[:k])
+    return k, float(share[k - 1])

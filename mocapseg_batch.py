@@ -488,7 +488,6 @@ def write_library(out: Path, names: list[str], core) -> Path | None:
     import numpy as np
 
     grouping = importlib.import_module(f"{core.__name__}.grouping")
-    kinds_module = importlib.import_module(f"{core.__name__}.kinds")
     takes = []
     for name in names:
         try:
@@ -502,12 +501,11 @@ def write_library(out: Path, names: list[str], core) -> Path | None:
     parts = [(np.array(d["library"]["scatter"]), np.array(d["library"]["basis"]),
               np.array(d["library"]["paths"]).reshape(len(d["segments"]), -1)) for _, d in takes]  # fmt: skip
     try:
-        found = grouping.group_paths(parts, takes[0][1]["library"]["variance"])
+        shared = grouping.shared_paths(parts, takes[0][1]["library"]["variance"])
     except ValueError as exc:
         print(f"mocapseg_batch: --library: {exc}", file=sys.stderr, flush=True)
         return None
-    axes = kinds_module.shared_axes([(a, b) for a, b, _ in parts], takes[0][1]["library"]["variance"])
-    shared = [kinds_module.in_axes(P, basis, axes) for _, basis, P in parts]
+    found = grouping.group_shared(shared)
     members: dict[int, list[tuple[str, int, np.ndarray, list[int]]]] = {}
     for (name, data), kinds, P in zip(takes, found, shared, strict=True):
         for j, k in enumerate(kinds.tolist()):

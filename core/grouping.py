@@ -38,7 +38,16 @@ def group_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], vari
     """:func:`group` from what each take keeps of itself: its scatter (``Z.T @ Z``), its components and its
     segments' paths in its own space (:func:`core.kinds.paths`), so a batch can group takes it segmented
     one by one, elsewhere."""
+    return group_shared(shared_paths(parts, variance), tolerance)
+
+
+def shared_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
+    """Each take's segments' paths (``parts`` as :func:`group_paths` takes them) in one space fitted to all."""
     axes = kinds.shared_axes([(inner, basis) for inner, basis, _ in parts], variance)
-    shared = [kinds.in_axes(np.asarray(P, dtype=float), basis, axes) for _, basis, P in parts]
+    return [kinds.in_axes(np.asarray(P, dtype=float), basis, axes) for _, basis, P in parts]
+
+
+def group_shared(shared: Sequence[np.ndarray], tolerance: float | None = None) -> list[np.ndarray]:
+    """One array of kinds per take, from its paths in one shared space (:func:`shared_paths`)."""
     found = kinds.cluster(np.vstack(shared), tolerance)
     return np.split(found, np.cumsum([len(p) for p in shared])[:-1])

@@ -33,16 +33,8 @@ def problem(context: bpy.types.Context) -> str | None:
     return None
 
 
-class ArmatureActionMixin:
-    """Poll and settings shared by the operators that read the action."""
-
-    @classmethod
-    def poll(cls, context: bpy.types.Context) -> bool:
-        why = problem(context)
-        if why:
-            cls.poll_message_set(why)
-            return False
-        return True
+class PanelSettingsMixin:
+    """The settings of an operator that segments: its own where the caller set them, else the panel's."""
 
     def value(self, context: bpy.types.Context, name: str) -> object:
         """The operator's own value when the caller set it, else the panel's."""
@@ -60,6 +52,18 @@ class ArmatureActionMixin:
         if own_method and not self.properties.is_property_set("merge_angle"):
             fields["merge_angle"] = None
         return core.Settings(**fields), {name: self.value(context, name) for name in READ_NAMES}
+
+
+class ArmatureActionMixin(PanelSettingsMixin):
+    """Poll and settings shared by the operators that read the active armature's action."""
+
+    @classmethod
+    def poll(cls, context: bpy.types.Context) -> bool:
+        why = problem(context)
+        if why:
+            cls.poll_message_set(why)
+            return False
+        return True
 
 
 def summary(seg: core.Segmentation) -> str:
@@ -270,7 +274,9 @@ class MOCAPSEG_OT_clear_markers(bpy.types.Operator):
         return {"FINISHED"}
 
 
-class MOCAPSEG_OT_group_takes(MethodProperties, DetectionProperties, GranularityProperties, bpy.types.Operator):
+class MOCAPSEG_OT_group_takes(
+    PanelSettingsMixin, MethodProperties, DetectionProperties, GranularityProperties, bpy.types.Operator
+):
     """Give the primitives of every selected armature one set of kinds (a library across takes), and name
     their markers by it"""
 
@@ -286,9 +292,6 @@ class MOCAPSEG_OT_group_takes(MethodProperties, DetectionProperties, Granularity
             cls.poll_message_set("Select the armatures whose takes to group")
             return False
         return True
-
-    value = ArmatureActionMixin.value
-    settings = ArmatureActionMixin.settings
 
     def execute(self, context: bpy.types.Context) -> set[str]:
         objs = sorted((o for o in context.selected_objects if o.type == "ARMATURE"), key=lambda o: o.name)

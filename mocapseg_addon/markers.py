@@ -85,6 +85,11 @@ def check_prefix(prefix: str, count: int, label: str = "") -> None:
         )
 
 
+def check_names(prefix: str, labels: list[str]) -> None:
+    """Refuse a prefix that cannot name one marker per label (see :func:`check_prefix`)."""
+    check_prefix(prefix, len(labels), max(labels, key=lambda x: len(x.encode()), default=""))
+
+
 def _mine(record: Record, take: Take | None) -> bool:
     return take is None or _owner(record) == take
 
@@ -113,7 +118,7 @@ def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
 def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take, labels: list[str] | None = None) -> list:
     """Replace ``take``'s markers with one per frame, named ``prefix`` + number (+ its label, when given)."""
     labels = labels or [""] * len(frames)
-    check_prefix(prefix, len(frames), max(labels, key=lambda x: len(x.encode()), default=""))
+    check_names(prefix, labels)
     records, _ = _without(scene, load(scene), take)
     made = []
     for i, (frame, label) in enumerate(zip(frames, labels, strict=True), start=1):

@@ -299,6 +299,8 @@ class MOCAPSEG_OT_group_takes(
             settings, reading = self.settings(context)
             segs = api.group(objs, settings, scene=context.scene, **reading)
             prefix = self.value(context, "marker_prefix")
+            for seg in segs:  # every take's names checked before any take's markers change
+                markers.check_names(prefix, api.marker_labels(seg))
             for obj, seg in zip(objs, segs, strict=True):
                 api.write_markers(context.scene, seg, prefix, obj)
                 live.remember(obj, seg, settings, reading, context.scene)

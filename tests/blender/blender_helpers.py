@@ -74,3 +74,12 @@ def select_owner(pb: bpy.types.PoseBone):
 
 def markers(scene: bpy.types.Scene) -> list[tuple[str, int]]:
     return sorted((m.name, m.frame) for m in scene.timeline_markers)
+
+
+def count_reads(ext, monkeypatch) -> list:
+    """A list that grows by one each time the add-on reads an action (``pose_features.read_steps``)."""
+    reads: list = []
+    pose_features = ext.mocapseg_addon.pose_features
+    read = pose_features.read_steps
+    monkeypatch.setattr(pose_features, "read_steps", lambda *a, **k: reads.append(1) or read(*a, **k))
+    return reads

@@ -12,7 +12,7 @@ import mathutils
 import numpy as np
 import pytest
 
-from blender_helpers import fcurves, import_bvh, key_snapshot, markers, select_owner
+from blender_helpers import count_reads, fcurves, import_bvh, key_snapshot, markers, select_owner
 from conftest import ROOT, USER_RESOURCES
 
 PATHS = {"QUATERNION": ("rotation_quaternion", 4), "AXIS_ANGLE": ("rotation_axis_angle", 4)}
@@ -380,10 +380,7 @@ def test_a_failed_split_leaves_the_last_result_as_it_was(fresh) -> None:
 def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_action(ext, fresh, monkeypatch) -> None:
     obj = import_bvh("131_03.bvh")
     features, first = reference_features(ext, obj)
-    reads = []
-    pose_features = ext.mocapseg_addon.pose_features
-    read = pose_features.read_steps
-    monkeypatch.setattr(pose_features, "read_steps", lambda *a, **k: reads.append(1) or read(*a, **k))
+    reads = count_reads(ext, monkeypatch)
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     assert len(reads) == 1
     seen = {}

@@ -9,16 +9,13 @@ import numpy as np
 import pytest
 from test_extension import reference_features, scene_fps
 
-from blender_helpers import import_bvh, markers
+from blender_helpers import count_reads, import_bvh, markers
 
 
 def test_cut_at_repetitions_comes_from_the_cache_and_names_kinds_and_repetitions(ext, fresh, monkeypatch) -> None:
     obj = import_bvh("12_01.bvh")
     features, first = reference_features(ext, obj)
-    reads = []
-    pose_features = ext.mocapseg_addon.pose_features
-    read = pose_features.read_steps
-    monkeypatch.setattr(pose_features, "read_steps", lambda *a, **k: reads.append(1) or read(*a, **k))
+    reads = count_reads(ext, monkeypatch)
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     prims = ext.core.segment(features, scene_fps(fresh))
     names = [n for n, _ in sorted(markers(fresh), key=lambda m: m[1])]

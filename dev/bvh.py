@@ -17,6 +17,10 @@ class Joint:
     name: str
     rotation_channels: tuple[int, ...]  # column indices of the rotation channels, in file order
     order: str  # Blender's name for the Euler order the file's channel order means
+    parent: int = -1  # index of the parent joint in ``Take.joints``; -1 for the root
+    offset: tuple[float, float, float] = (0.0, 0.0, 0.0)  # from the parent, in the file's units
+    channels: tuple[str, ...] = ()  # every channel's name, in file order
+    column: int = 0  # the motion column of the first channel
 
 
 @dataclass(frozen=True)
@@ -45,18 +49,28 @@ def read(path: str | Path) -> Take:
     joints = []
     column = 0
     name = None
+    offset = (0.0, 0.0, 0.0)
+    stack: list[int] = []  # per open brace, the index the joint it opens gets (an End Site's is never made)
     for line in head.splitlines():
         words = line.split()
         if not words:
             continue
         if words[0] in ("ROOT", "JOINT"):
             name = words[1]
+        elif words[0] == "{":
+            stack.append(len(joints))
+        elif words[0] == "}":
+            stack.pop()
+        elif words[0] == "OFFSET":
+            offset = tuple(float(w) for w in words[1:4])
         elif words[0] == "CHANNELS":
             channels = words[2:]
             rot = [i for i, c in enumerate(channels) if c.lower().endswith("rotation")]
             axes = "".join(channels[i][0].upper() for i in rot)
+            parent = stack[-2] if len(stack) > 1 else -1
             # file order ZYX means R = Rz Ry Rx: X applied first, Blender's "XYZ"
-            joints.append(Joint(name or "?", tuple(column + i for i in rot), axes[::-1]))
+            joints.append(Joint(name or "?", tuple(column + i for i in rot), axes[::-1], parent, offset,
+                                tuple(channels), column))  # fmt: skip
             column += len(channels)
     lines = motion.strip().splitlines()
     frames = int(lines[0].split(":")[1])

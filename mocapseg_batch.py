@@ -473,13 +473,11 @@ def row_from_summary(name: str, status: str, data: dict) -> dict:
 
 
 def repetitions_of(data: dict) -> dict:
-    """The take's level, how many repetitions it holds (in any bout) and how many of them are loops."""
-    numbers, bouts, loops = data.get("repetitions", []), data.get("bouts", []), data.get("loops", [])
-    if data.get("level") == "repetition":
-        reps = [i for i, n in enumerate(numbers) if n]
-        return {"level": "repetition", "repetitions": len(reps), "loops": sum(bool(loops[i]) for i in reps)}
-    starts = {(b, n) for b, n in zip(bouts, numbers, strict=True) if n}
-    return {"level": data.get("level", "primitive"), "repetitions": len(starts), "loops": ""}
+    """The take's level, how many repetitions it holds (in any bout) and, at the repetition level, how many of
+    them are loops."""
+    level = data.get("level", "primitive")
+    loops = data.get("loop_count", "") if level == "repetition" else ""
+    return {"level": level, "repetitions": data.get("repetition_count", ""), "loops": loops}
 
 
 def write_library(out: Path, names: list[str], core) -> Path | None:

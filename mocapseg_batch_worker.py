@@ -140,6 +140,8 @@ def take(job: dict, mocapseg) -> dict:
         "repetitions": seg.repetitions.tolist(),
         "bouts": seg.bouts.tolist(),
         "loops": seg.loops.tolist(),
+        "repetition_count": seg.repetition_count,
+        "loop_count": seg.loop_count,
         "components": seg.components,
         "explained_variance": seg.explained_variance,
         "actions": [a.name for a in made],

@@ -69,6 +69,17 @@ class Segmentation:
         return self.settings.level
 
     @property
+    def repetition_count(self) -> int:
+        """How many repetitions the take holds, in every bout (counted once each, at either level)."""
+        return len({(b, n) for b, n in zip(self.bouts.tolist(), self.repetitions.tolist(), strict=True) if n})
+
+    @property
+    def loop_count(self) -> int:
+        """How many of the take's repetitions are loops."""
+        rows = zip(self.bouts.tolist(), self.repetitions.tolist(), self.loops.tolist(), strict=True)
+        return len({(b, n) for b, n, loop in rows if n and loop})
+
+    @property
     def boundary_frames(self) -> np.ndarray:
         """Boundaries as frame numbers (``first_frame`` + row)."""
         return self.boundaries + self.first_frame

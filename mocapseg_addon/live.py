@@ -125,10 +125,8 @@ def show(context: bpy.types.Context, obj: bpy.types.Object, seg: core.Segmentati
     result.armature_uid, result.note = obj.session_uid, ""
     result.armature, result.action, result.method = obj.name, obj.animation_data.action.name, seg.method
     result.level = seg.level
-    numbers = seg.repetitions
-    result.repetitions = int((numbers > 0).sum()) if seg.level == "repetition" else len(
-        {(b, n) for b, n in zip(seg.bouts.tolist(), numbers.tolist(), strict=True) if n})
-    result.loops = int(seg.loops[numbers > 0].sum()) if seg.level == "repetition" else 0
+    result.repetitions = seg.repetition_count
+    result.loops = seg.loop_count if seg.level == "repetition" else 0
     result.boundaries, result.components = seg.boundaries.size, seg.components
     result.variance, result.seconds, result.actions = seg.explained_variance, seg.timings["total"], actions
     result.primitives.clear()

@@ -37,15 +37,13 @@ UNKNOWN = {"kind": "x", "repetition": 0, "loop": False}
 
 
 def names(template: str, action: str, pieces: Sequence[tuple[int, int]],
-          about: Sequence[dict] | None = None) -> tuple[list[str], bool]:  # fmt: skip
+          about: Sequence[dict]) -> tuple[list[str], bool]:  # fmt: skip
     """The primitives' names, and whether the action's name had to be shortened for them to fit.
 
     When a name would pass Blender's limit, the ``{action}`` part is
     shortened (the index and the rest of the template survive); a template
     that is too long by itself is refused.
     """
-
-    about = about or [UNKNOWN] * len(pieces)
 
     def render(base: str) -> list[str]:
         return [template.format(action=base, index=i, start=a, end=b, kind=x["kind"], repetition=x["repetition"])

@@ -6,13 +6,19 @@ row.  Bouts are taken greedily, the one covering most primitives first (the
 shorter pattern on ties), so a bout of strokes is not read as half as many
 double strokes.
 
-The phase: every repetition of a bout starts at the same point of its cycle,
-the boundary where the body is slowest (the lowest speed at the cycle's
-start, averaged over the bout), among the rotations of the pattern that keep
-all but at most one of the bout's repetitions.  Outside bouts only the rests
-stay (primitive boundaries of strength 90 degrees or more), so the
-repetition level cuts a take into repetitions and the movements between
-them.
+A pattern is read at a multiple of its length when the primitives that
+multiple apart are far more alike than those one pattern apart (a cycle whose
+two halves look alike, :data:`HALVING`), and a bout grows at its ends by
+repetitions that start with the pattern's first kind and last about as long
+as its typical one (:data:`DURATION`), whatever primitives they hold.
+
+The phase (:data:`PHASE`): every repetition of a bout starts at the same
+point of its cycle, where the bout's first full repetition starts; the other
+rule, the rotation of the pattern whose starts are slowest on average, scored
+lower on every measure (bench/repetitions.py, ``phase_table``).  Outside
+bouts only the rests stay (primitive boundaries of strength 90 degrees or
+more), so the repetition level cuts a take into repetitions and the
+movements between them.
 
 A repetition is a loop when its last pose comes back to its first within
 :data:`LOOP_STEPS` of its own mean per-frame step: played as a cycle, it

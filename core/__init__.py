@@ -6,6 +6,7 @@ Hierarchical Clustering with Cosine Distance":
 
 - :mod:`.features`  joint rotations -> continuous feature rows
 - :mod:`.lowpass`   zero-phase Butterworth low-pass
+- :mod:`.tempo`     a take's tempo, and the cutoff that keeps it (HCC+)
 - :mod:`.pca`       principal components up to a variance share
 - :mod:`.cosine`    velocities and cosine distance
 - :mod:`.hcc`       hierarchical cosine clustering (the method), with every row's level in the hierarchy
@@ -47,7 +48,7 @@ on one person (bench/tune_hccplus.py) HCC+ scores 0.679 on subject 1 and
 0.734 on subject 2; it is first in every synthetic regime.
 """
 
-from . import baselines, cosine, features, hcc, hccplus, kinds, lowpass, pca, repetitions
+from . import baselines, cosine, features, hcc, hccplus, kinds, lowpass, pca, repetitions, tempo
 from .grouping import group
 from .pipeline import Segmentation, segment
 from .settings import METHODS, Settings
@@ -67,4 +68,5 @@ __all__ = [
     "pca",
     "repetitions",
     "segment",
+    "tempo",
 ]

@@ -343,6 +343,33 @@ def tolerance_table(values: tuple[float, ...] = (0.3, 0.35, 0.45, 0.6)) -> str:
     return "\n".join(rows)
 
 
+def window_table(values: tuple[float, ...] = (2.0, 4.0, 8.0, 1e9)) -> str:
+    """How the tempo's window was chosen: each length's phase-free F1 per regime on the repeated-work tuning
+    seeds, and how many real takes (pick-and-place and tests/data) it filters above the setting's cutoff."""
+    from mocapseg.core import features
+    from mocapseg.dev import bvh
+
+    takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
+    real = [(labels.rotation_features(r.markers), labels.FPS) for r in labels.load()]
+    for path in sorted((synthetic.ROOT / "tests" / "data").glob("*.bvh")):
+        take = bvh.read(path)
+        real.append((features.stack(take.bones()), take.fps))
+    rows = ["| window | " + " | ".join(takes) + " | worst | real takes above 3 Hz |",
+            "|---:|" + "---:|" * (len(takes) + 2)]  # fmt: skip
+    kept = core.tempo.WINDOW_S
+    try:
+        for value in values:
+            core.tempo.WINDOW_S = value
+            f1 = [score(METHODS[0], t)["free"] for t in takes.values()]
+            raised = sum(core.segment(X, fps).cutoff_hz > core.Settings().cutoff_hz for X, fps in real)
+            name = "whole take" if value >= 1e9 else f"{value:g} s" + (" (shipped)" if value == kept else "")
+            rows.append(f"| {name} | " + " | ".join(f"{v:.3f}" for v in f1)
+                        + f" | {min(f1):.3f} | {raised} of {len(real)} |")  # fmt: skip
+    finally:
+        core.tempo.WINDOW_S = kept
+    return "\n".join(rows)
+
+
 # --- gait cycles of real walks ----------------------------------------------------------------------
 
 #: the walks in tests/data and their feet (left, right), as the files name them
@@ -490,3 +517,4 @@ if __name__ == "__main__":
     print(synthetic_table())
     print(phase_table())
     print(tolerance_table())
+    print(window_table())

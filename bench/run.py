@@ -325,6 +325,7 @@ def main() -> None:
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
     phases = repetitions.phase_table()
+    windows = repetitions.window_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -410,6 +411,12 @@ autocorrelation of the reduced trajectory, cuts one period apart at its slowest 
 Which point of the cycle each repetition starts at, every regime pooled:
 
 {phases}
+
+How long a window HCC+ reads each part's tempo in (`core.tempo.WINDOW_S`; each window is filtered at
+no less than 1.5 × its own tempo, neighbours cross-faded), phase-free F1 on the tuning seeds, and how
+many real takes (the labelled recordings and `tests/data`) a length filters above 3 Hz anywhere:
+
+{windows}
 
 **Gait cycles of real walks** (the walks in `tests/data`): the truth is where the left foot comes down
 (forward kinematics of the BVH, `dev/kinematics.py`; the method never sees positions), inside the

@@ -10,13 +10,11 @@ from typing import Any
 
 import numpy as np
 
-from . import baselines, hcc, hccplus, kinds, repetitions
+from . import baselines, hcc, hccplus, kinds, repetitions, tempo
 from .checks import as_trajectory, check_fps
 from .cosine import adjacent
-from .lowpass import lowpass
 from .pca import reduce
 from .settings import Settings, angle
-from .tempo import cutoff_for
 
 
 @dataclass(frozen=True)
@@ -43,8 +41,8 @@ class Segmentation:
     #: HCC's or HCC+'s level of every row (cosine distance, see :func:`core.hcc.levels`); None for the baselines
     levels: np.ndarray | None = field(default=None, repr=False)
     first_frame: int = 0
-    #: the low-pass cutoff used (Hz): ``settings.cutoff_hz``, or for HCC+ at least
-    #: :data:`core.tempo.TEMPO_FACTOR` x the take's own tempo (:func:`core.tempo.cutoff_for`)
+    #: the highest low-pass cutoff used (Hz): ``settings.cutoff_hz``, or for HCC+ where a window of the take
+    #: has a faster rhythm, :data:`core.tempo.TEMPO_FACTOR` x its tempo (:func:`core.tempo.cutoffs`)
     cutoff_hz: float = 0.0
     #: the principal components the trajectory is in (components x feature columns), for kinds across takes
     basis: np.ndarray | None = field(default=None, repr=False)
@@ -240,8 +238,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     # would filter to themselves and add no variance, so they are left out
     moving = np.flatnonzero((X != X[0]).any(axis=0))
     columns = X[:, moving] if moving.size else X[:, :1]
-    cutoff = cutoff_for(columns, fps, settings)
-    filtered = lowpass(columns, fps, cutoff, settings.filter_order)
+    filtered, cutoff = tempo.filtered(columns, fps, settings)
     t1 = time.perf_counter()
     reduction = reduce(filtered, settings.variance)
     basis = np.zeros((reduction.components, X.shape[1]))

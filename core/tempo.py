@@ -1,26 +1,38 @@
-"""A take's tempo, and the low-pass cutoff that keeps it: a cutoff must not remove the motion's own rhythm."""
+"""A take's tempo, and the low-pass cutoff that keeps it: a cutoff must not remove the motion's own rhythm.
+
+HCC+ reads the tempo in windows of :data:`WINDOW_S`, half overlapping, so a
+fast bout in an otherwise slow take (beating eggs between two reaches) keeps
+its beats: each window is filtered at its own cutoff and neighbouring windows
+are cross-faded with Hann weights.  A take whose every window keeps the
+setting's cutoff is filtered once, exactly as the paper filters it.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
+from .lowpass import lowpass
 from .settings import Settings
 
-#: HCC+ filters a take at no less than this many times its tempo (the peak of its power spectrum above
+#: HCC+ filters a window at no less than this many times its tempo (the peak of its power spectrum above
 #: :data:`TEMPO_FLOOR_HZ`): a cutoff must not remove the motion's own rhythm, such as beating eggs at four
-#: beats a second.  Real takes and the benches' peak at 0.2-0.7 Hz (bench/repetitions.py), where the
-#: default 3 Hz holds
+#: beats a second.  Real takes and the benches' everyday movements peak below 2 Hz, where the default
+#: 3 Hz holds
 TEMPO_FACTOR = 1.5
 TEMPO_FLOOR_HZ = 0.2
 #: ... and a rhythm's band (within a tenth of its frequency) is this many times the spectrum's median power:
 #: noise, whose spectrum is flat, has no tempo
 TEMPO_PROMINENCE = 10.0
+#: the tempo is read in windows this long (seconds), half overlapping
+WINDOW_S = 4.0
+#: a window's cutoff is rounded down to a multiple of this (Hz), so a take is filtered at a few cutoffs
+STEP_HZ = 0.5
 
 
 def tempo(X: np.ndarray, fps: float) -> float:
-    """The take's tempo: the frequency (Hz) of the peak of its columns' summed power spectrum above
-    :data:`TEMPO_FLOOR_HZ` (a Hann window against the edges), when it stands out of the spectrum
-    (:data:`TEMPO_PROMINENCE`: a rhythm, not noise's flat spectrum); else 0."""
+    """The tempo of ``X`` (a take or a window of it): the frequency (Hz) of the peak of its columns' summed
+    power spectrum above :data:`TEMPO_FLOOR_HZ` (a Hann window against the edges), when it stands out of the
+    spectrum (:data:`TEMPO_PROMINENCE`: a rhythm, not noise's flat spectrum); else 0."""
     if len(X) < 8:
         return 0.0
     Y = (X - X.mean(axis=0)) * np.hanning(len(X))[:, None]
@@ -34,9 +46,44 @@ def tempo(X: np.ndarray, fps: float) -> float:
     return peak if power[band].mean() >= TEMPO_PROMINENCE * float(np.median(power[above])) else 0.0
 
 
-def cutoff_for(X: np.ndarray, fps: float, settings: Settings) -> float:
-    """The cutoff a take is filtered at: the setting's, raised for HCC+ to :data:`TEMPO_FACTOR` x the take's
-    tempo when that is higher (below 0.45 x the frame rate); the paper's methods keep the setting's."""
+def windows(frames: int, fps: float) -> list[tuple[int, int]]:
+    """Rows [a, b) of the windows the tempo is read in: :data:`WINDOW_S` long, half overlapping, the last one
+    ending at the take's end; a take no longer than one window is one."""
+    w = round(WINDOW_S * fps)
+    if frames <= w:
+        return [(0, frames)]
+    starts = list(range(0, frames - w + 1, max(1, w // 2)))
+    if starts[-1] + w < frames:
+        starts.append(frames - w)
+    return [(a, a + w) for a in starts]
+
+
+def cutoffs(X: np.ndarray, fps: float, settings: Settings) -> list[tuple[int, int, float]]:
+    """Each window of :func:`windows` with the cutoff it is filtered at: the setting's, raised for HCC+ to
+    :data:`TEMPO_FACTOR` x the window's tempo when that is higher (rounded down to :data:`STEP_HZ`, below
+    0.45 x the frame rate); the paper's methods keep the setting's everywhere."""
+    base = settings.cutoff_hz
     if settings.method != "hcc+":
-        return settings.cutoff_hz
-    return max(settings.cutoff_hz, min(TEMPO_FACTOR * tempo(X, fps), 0.45 * fps))
+        return [(0, len(X), base)]
+    out = []
+    for a, b in windows(len(X), fps):
+        c = min(TEMPO_FACTOR * tempo(X[a:b], fps), 0.45 * fps)
+        out.append((a, b, max(base, np.floor(c / STEP_HZ) * STEP_HZ) if c > base else base))
+    return out
+
+
+def filtered(X: np.ndarray, fps: float, settings: Settings) -> tuple[np.ndarray, float]:
+    """``X`` low-passed (zero-phase) at each window's cutoff (:func:`cutoffs`), the windows cross-faded with
+    Hann weights; and the highest cutoff used."""
+    parts = cutoffs(X, fps, settings)
+    used = sorted({c for *_, c in parts})
+    if len(used) == 1:
+        return lowpass(X, fps, used[0], settings.filter_order), used[0]
+    at = {c: lowpass(X, fps, c, settings.filter_order) for c in used}
+    total = np.zeros_like(X, dtype=float)
+    weight = np.zeros(len(X))
+    for a, b, c in parts:
+        h = np.hanning(b - a + 2)[1:-1]
+        total[a:b] += h[:, None] * at[c][a:b]
+        weight[a:b] += h
+    return total / weight[:, None], used[-1]

@@ -144,3 +144,30 @@ def test_a_fast_rhythm_is_not_filtered_away():
     paper = core.segment(X, FPS, method="hcc")
     assert paper.cutoff_hz == 3.0  # the paper's method keeps the paper's filter
     assert core.segment(cycles(TRIANGLE, 5)[0], FPS).cutoff_hz == 3.0  # an everyday tempo keeps 3 Hz
+
+
+def test_a_fast_bout_in_a_slow_take_keeps_its_beats():
+    # twelve one-second reaches between pauses, and after the sixth, three seconds of beating at four beats a
+    # second: the whole take's tempo is the reaches' (below 1 Hz), but the beats' windows are filtered above it
+    rng = np.random.default_rng(0)
+    s = np.linspace(0, 1, 60)
+    tau = 10 * s**3 - 15 * s**4 + 6 * s**5
+    pose, parts, beat_rows = np.zeros(3), [np.zeros((45, 3))], (0, 0)
+    for k, target in enumerate(rng.normal(size=(12, 3))):
+        parts += [pose + (target - pose) * tau[:, None], np.repeat(target[None], 30, axis=0)]
+        pose = target
+        if k == 5:
+            t = np.arange(int(3 * FPS)) / FPS
+            start = sum(map(len, parts))
+            beat_rows = (start, start + len(t))
+            parts += [pose + np.column_stack([0.15 * np.sin(8 * np.pi * t), 0.1 * (1 - np.cos(8 * np.pi * t)), 0 * t]),
+                      np.repeat(pose[None], 30, axis=0)]  # fmt: skip
+    X = np.vstack(parts)
+    X += rng.normal(scale=2e-3, size=X.shape)
+    assert core.tempo.tempo(X, FPS) < 1.0
+    seg = core.segment(X, FPS)
+    assert seg.cutoff_hz == pytest.approx(1.5 * 4.0, abs=0.5)
+    a, b = beat_rows
+    assert ((seg.boundaries > a) & (seg.boundaries < b)).sum() >= 12  # one 3 Hz cutoff for the take leaves 2
+    # the reaches away from the beats are filtered at 3 Hz as before
+    assert {c for lo, hi, c in core.tempo.cutoffs(X, FPS, seg.settings) if hi < a or lo > b} == {3.0}

@@ -11,7 +11,9 @@ Three benchmarks:
   neighbouring movements overlapping by up to 30 %; bouts separated by
   pauses or by a direct change of pattern, with non-repeated movements
   between them, sensor noise, at 30, 60 and 120 fps.  A one-movement cycle
-  is a closed loop traced from rest to rest.  The truth: each repetition's
+  is a closed loop traced from rest to rest; in the *varying* regime each
+  repetition is a reach, one to three strokes there and back, and the
+  return, so no pattern of kinds repeats exactly.  The truth: each repetition's
   start and the last one's end, and both ends of every non-repeated
   movement (they lie between pauses).  Scored by one-to-one F1 at 1/3 s and
   at a quarter of the take's median repetition (at least 0.1 s, at most
@@ -65,6 +67,8 @@ class Regime:
     duration: tuple[float, float] = (0.35, 0.9)  #: seconds per movement
     fps: float = 60.0
     noise: float = 0.002
+    #: a cycle of a reach, 1-3 strokes there and back, and the return: repetitions hold 4-8 movements
+    varying: bool = False
 
 
 REGIMES = (
@@ -76,6 +80,8 @@ REGIMES = (
     Regime("30 fps", "cycles of 1-4 movements at 30 fps", fps=30.0),
     Regime("120 fps", "cycles of 1-4 movements at 120 fps", fps=120.0),
     Regime("noisy", "cycles of 1-4 movements, noise x5", noise=0.01),
+    Regime("varying", "a reach, 1-3 strokes there and back, the return: 4-8 movements a repetition",
+           varying=True),
 )
 BY_NAME = {r.name: r for r in REGIMES}
 
@@ -157,12 +163,14 @@ def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> Repe
                 pose = target
                 t += d + rng.uniform(*PAUSE) * fps
             continue
-        m = int(rng.integers(regime.movements[0], regime.movements[1] + 1))
+        m = 3 if regime.varying else int(rng.integers(regime.movements[0], regime.movements[1] + 1))
         count = int(rng.integers(3, 31))
         keys = _cycle_poses(rng, pool, pose, m)
-        base = rng.uniform(*regime.duration, size=m) * fps
+        # legs: (from key, to key); a varying cycle reaches 0 -> 1, strokes 1 -> 2 -> 1, returns 1 -> 0
+        legs = [(0, 1), (1, 2), (2, 1), (1, 0)] if regime.varying else [(j, (j + 1) % m) for j in range(m)]
+        base = rng.uniform(*regime.duration, size=len(legs)) * fps
         overlap = rng.uniform(0.0, 0.3)
-        bulges = [_perpendicular(rng, keys[(j + 1) % m] - keys[j], 0.15 * typical) for j in range(m)]
+        bulges = [_perpendicular(rng, keys[b] - keys[a], 0.15 * typical) for a, b in legs]
         loop = _perpendicular(rng, bulges[0], 0.3 * typical) if m == 1 else 0 * pose
         if m == 1:
             bulges[0] = _perpendicular(rng, loop, 0.5 * typical)
@@ -172,8 +180,11 @@ def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> Repe
             tempo = 1.0 + 0.2 * np.sin(phase + rate * 2 * np.pi * k / count)
             amp = 1.0 + rng.uniform(-0.1, 0.1)
             truth.append(t + junction)  # the middle of the overlap with the previous repetition
-            for j in range(m):
-                a, b = keys[j], keys[(j + 1) % m]
+            order = range(len(legs))
+            if regime.varying:
+                order = [0, *[1, 2] * int(rng.integers(1, 4)), 3]
+            for j in order:
+                a, b = keys[legs[j][0]], keys[legs[j][1]]
                 d = base[j] * tempo
                 moves.add(t, d, amp * (b - a) if m > 1 else 0 * pose, amp * bulges[j], amp * loop)
                 last_end = t + d
@@ -370,6 +381,30 @@ def window_table(values: tuple[float, ...] = (2.0, 4.0, 8.0, 1e9)) -> str:
     return "\n".join(rows)
 
 
+def anchored_table() -> str:
+    """How the rule for repetitions of varying content was chosen: phase-free F1 (and counts exact) per regime
+    on the tuning seeds, without it, as shipped, and with one constant changed at a time."""
+    takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
+    rep = core.repetitions
+    shipped = {"STEADY": rep.STEADY, "SHARED_KINDS": rep.SHARED_KINDS, "ANCHORED_OVER": rep.ANCHORED_OVER,
+               "MIN_VARYING": rep.MIN_VARYING}  # fmt: skip
+    trials = [("without it", {"MIN_VARYING": 10**9}), ("shipped", {}), ("steady within 1.5x", {"STEADY": 1.5}),
+              ("sharing half the kinds", {"SHARED_KINDS": 0.5}), ("taken whenever it covers more",
+              {"ANCHORED_OVER": 1.0})]  # fmt: skip
+    rows = ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
+    try:
+        for name, change in trials:
+            for key, value in {**shipped, **change}.items():
+                setattr(rep, key, value)
+            got = [score(METHODS[0], t) for t in takes.values()]
+            rows.append(f"| {name} | " + " | ".join(f"{g['free']:.3f} ({g['exact']:.2f})" for g in got)
+                        + f" | {min(g['free'] for g in got):.3f} |")  # fmt: skip
+    finally:
+        for key, value in shipped.items():
+            setattr(rep, key, value)
+    return "\n".join(rows)
+
+
 # --- gait cycles of real walks ----------------------------------------------------------------------
 
 #: the walks in tests/data and their feet (left, right), as the files name them
@@ -518,3 +553,4 @@ if __name__ == "__main__":
     print(phase_table())
     print(tolerance_table())
     print(window_table())
+    print(anchored_table())

@@ -326,6 +326,7 @@ def main() -> None:
     kinds_tuning = repetitions.tolerance_table()
     phases = repetitions.phase_table()
     windows = repetitions.window_table()
+    anchored = repetitions.anchored_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -417,6 +418,12 @@ no less than 1.5 × its own tempo, neighbours cross-faded), phase-free F1 on the
 many real takes (the labelled recordings and `tests/data`) a length filters above 3 Hz anywhere:
 
 {windows}
+
+How the rule for repetitions of varying content (a kind that comes back, `core.repetitions._anchored`)
+was chosen: phase-free F1 (counts exact) per regime on the tuning seeds, without it, as shipped, and
+with one constant changed at a time:
+
+{anchored}
 
 **Gait cycles of real walks** (the walks in `tests/data`): the truth is where the left foot comes down
 (forward kinematics of the BVH, `dev/kinematics.py`; the method never sees positions), inside the

@@ -10,7 +10,15 @@ A pattern is read at a multiple of its length when the primitives that
 multiple apart are far more alike than those one pattern apart (a cycle whose
 two halves look alike, :data:`HALVING`), and a bout grows at its ends by
 repetitions that start with the pattern's first kind and last about as long
-as its typical one (:data:`DURATION`), whatever primitives they hold.
+as its typical one (:data:`DURATION`), whatever primitives they hold; the
+last one ends at the pause after the bout when that is longer than any
+inside it.
+
+Repetitions whose primitives vary (a reach, one to three strokes, the
+return) make a bout too (:func:`_anchored`): one kind recurs in a row, each
+repetition lasting about as long as the one before and sharing kinds with
+it.  Such a run is taken before an exact repeat only when it covers far
+more (:data:`ANCHORED_OVER`): an exact repeat is the stronger evidence.
 
 The phase (:data:`PHASE`): every repetition of a bout starts at the same
 point of its cycle, where the bout's first full repetition starts; the other
@@ -53,6 +61,17 @@ HALVING = 0.5
 DURATION = (0.6, 1.6)
 #: primitive boundaries at least this strong (degrees) are rests, kept between non-repeated movements
 REST_STRENGTH = 90.0
+#: a repetition whose primitives vary (a reach, a few strokes, the return) holds at most this many; this and
+#: the three below were chosen by the worst repeated-work regime on the tuning seeds (bench/repetitions.py,
+#: ``anchored_table``)
+MAX_HELD = 16
+#: ... and comes at least this many times in a row: fewer would be a coincidence of one kind recurring
+MIN_VARYING = 3
+#: ... each lasting within this factor of the one before, and sharing at least this share of its kinds
+STEADY = 2.0
+SHARED_KINDS = 0.3
+#: such a run is taken before an exact repeat of a pattern only when it covers this many times as many primitives
+ANCHORED_OVER = 1.5
 
 
 @dataclass(frozen=True)
@@ -100,13 +119,15 @@ def _period(P: np.ndarray, first: int, period: int, count: int, max_period: int)
     return best if unlike(best) < HALVING * unlike(period) else period
 
 
-def _extend(kinds: np.ndarray, rows: np.ndarray, rests: np.ndarray, taken: np.ndarray,
+def _extend(kinds: np.ndarray, rows: np.ndarray, edges: np.ndarray, taken: np.ndarray,
             reps: list[tuple[int, int]], period: int) -> list[tuple[int, int]]:  # fmt: skip
     """``reps`` (primitive ranges [a, b)) grown on both sides by repetitions that start with the bout's first
-    kind and last about as long as its typical one (:data:`DURATION`), whatever primitives they hold."""
+    kind and last about as long as its typical one (:data:`DURATION`), whatever primitives they hold; one
+    that can end at a pause longer than any inside the bout ends there, as the bout does."""
     n = len(kinds)
     anchor = kinds[reps[0][0]]
     typical = float(np.median([rows[b] - rows[a] for a, b in reps]))
+    rests = edges >= REST_STRENGTH
 
     def fits(a: int, b: int) -> float:
         ratio = (rows[b] - rows[a]) / typical
@@ -119,7 +140,10 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, rests: np.ndarray, taken: np.nd
         if a >= n or kinds[a] != anchor:
             break
         ends = [b for b in range(a + 1, min(n, a + 2 * period) + 1) if b == n or kinds[b] == anchor or rests[b]]
-        cost, b = min(((fits(a, b), b) for b in ends), default=(np.inf, 0))
+        inner = max(float(edges[reps[0][0] + 1 : a + 1].max(initial=0.0)), REST_STRENGTH)
+        pauses = [(fits(a, b), b) for b in ends if edges[b] > inner]
+        cost, b = min([p for p in pauses if np.isfinite(p[0])] or [(fits(a, b), b) for b in ends],
+                      default=(np.inf, 0))  # fmt: skip
         if not np.isfinite(cost):
             break
         reps.append((a, b))
@@ -133,13 +157,63 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, rests: np.ndarray, taken: np.nd
     return reps
 
 
-def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, rests: np.ndarray, slowness: np.ndarray, *,
+def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int, int]]]:
+    """The best run of repetitions that start with one kind and hold varying primitives between (a reach,
+    one to three strokes, the return): the kind recurs :data:`MIN_VARYING` or more times in a row, each
+    repetition 2 to :data:`MAX_HELD` primitives, lasting within :data:`STEADY` of the one before and sharing
+    :data:`SHARED_KINDS` of its kinds.  Returns what the run is worth (:func:`_better`, in primitives) and
+    its repetitions (primitive ranges [a, b))."""
+    best: tuple[float, int, list[tuple[int, int]]] = (0.0, 0, [])
+    for kind in np.unique(work[work >= 0]).tolist():
+        at = np.flatnonzero(work == kind)
+        run: list[tuple[int, int]] = []
+        shares: list[float] = []
+        for a, b in zip(at[:-1].tolist(), at[1:].tolist(), strict=True):
+            ok = 2 <= b - a <= MAX_HELD and bool((work[a:b] >= 0).all())
+            share = _shared(work, rows, run[-1], (a, b)) if ok and run else 0.0
+            if not ok or (run and share < SHARED_KINDS):
+                best = _better(best, run, shares)
+                run, shares = [], []
+            if ok:
+                shares.append(share)
+                run.append((a, b))
+        best = _better(best, run, shares)
+    return best[0], best[2]
+
+
+def _shared(work: np.ndarray, rows: np.ndarray, before: tuple[int, int], after: tuple[int, int]) -> float:
+    """The share of kinds repetition ``after`` has in common with ``before`` (Jaccard), or 0 when it does not
+    start where that one ends or lasts more than :data:`STEADY` times longer or shorter."""
+    (pa, pb), (a, b) = before, after
+    ratio = (rows[b] - rows[a]) / max(rows[pb] - rows[pa], 1)
+    if pb != a or not 1 / STEADY <= ratio <= STEADY:
+        return 0.0
+    mine, theirs = set(work[a:b].tolist()), set(work[pa:pb].tolist())
+    return len(mine & theirs) / len(mine | theirs)
+
+
+def _better(best: tuple[float, int, list], run: list[tuple[int, int]], shares: list[float]) -> tuple[float, int, list]:
+    """``best`` or ``run``, whichever is worth more: its repetitions, each counted by its share of kinds in
+    common with its neighbour, times the primitives a repetition typically holds (every rotation of a cycle
+    is worth as much, and a kind that also recurs inside a repetition less); ties go to the one that starts
+    first."""
+    if len(run) < MIN_VARYING:
+        return best
+    alike = shares[1] + sum(shares[1:])  # the first repetition counts as alike as the second
+    worth = alike * float(np.median([b - a for a, b in run]))
+    if worth > best[0] or (worth == best[0] and run[0][0] < best[1]):
+        return (worth, run[0][0], list(run))
+    return best
+
+
+def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray, slowness: np.ndarray, *,
           min_repeats: int = MIN_REPEATS, max_period: int = MAX_PERIOD) -> list[list[tuple[int, int]]]:  # fmt: skip
     """The bouts of a take's primitives, each a list of repetitions (primitive ranges [a, b)), in take order.
 
     ``kinds`` per primitive; ``rows``: each primitive's first row and, last, the take's last; ``P``: the
-    primitives' paths (:func:`core.kinds.paths`); ``rests[j]``: whether a rest lies before
-    primitive j; ``slowness``: the body's speed where each primitive starts, for the phase."""
+    primitives' paths (:func:`core.kinds.paths`); ``edges[j]``: the strength of the boundary before
+    primitive j (the take's ends: infinite); ``slowness``: the body's speed where each primitive starts,
+    for the phase."""
     kinds = np.asarray(kinds, dtype=np.int64)
     work = kinds.copy()
     n = len(work)
@@ -153,6 +227,14 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, rests: np.ndarray,
             i = int(np.argmax(cover))
             if cover[i] > 0 and (best is None or cover[i] > best[0]):
                 best = (int(cover[i]), i, p, int(reps[i]))
+        varying, held = _anchored(work, rows)
+        if varying > ANCHORED_OVER * (best[0] if best else 0):
+            reps = _extend(kinds, rows, edges, taken, held, max(b - a for a, b in held))
+            for a, b in reps:
+                taken[a:b] = True
+                work[a:b] = -1 - np.arange(a, b)
+            found.append(reps)
+            continue
         if best is None:
             break
         _, i, p, r = best
@@ -165,7 +247,7 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, rests: np.ndarray,
         first = i + q
         period = _period(P, first, p, r, max_period)
         r = r * p // period
-        reps = _extend(kinds, rows, rests, taken, [(first + k * period, first + (k + 1) * period)
+        reps = _extend(kinds, rows, edges, taken, [(first + k * period, first + (k + 1) * period)
                                                    for k in range(r)], period)  # fmt: skip
         for a, b in reps:
             taken[a:b] = True
@@ -182,10 +264,11 @@ def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray,
     s = speed(Z)
     m = len(segments)
     rows = np.array([a for a, _ in segments] + ([segments[-1][1]] if m else []), dtype=np.int64)
-    rests = np.zeros(m + 1, dtype=bool)
-    rests[1:m] = np.asarray(strengths) >= REST_STRENGTH
+    edges = np.full(m + 1, np.inf)
+    edges[1:m] = strengths
+    rests = edges >= REST_STRENGTH
     P = _kinds.paths(Z, segments) if paths is None else paths
-    found = bouts(np.asarray(kinds), rows, P, rests, s[rows[:m]]) if m else []
+    found = bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]) if m else []
     owner = np.full(m, -1)
     number = np.zeros(m, dtype=np.int64)
     heads = np.zeros(m + 1, dtype=bool)  # heads[j]: a segment of this level starts at primitive j

@@ -171,3 +171,26 @@ def test_a_fast_bout_in_a_slow_take_keeps_its_beats():
     assert ((seg.boundaries > a) & (seg.boundaries < b)).sum() >= 12  # one 3 Hz cutoff for the take leaves 2
     # the reaches away from the beats are filtered at 3 Hz as before
     assert {c for lo, hi, c in core.tempo.cutoffs(X, FPS, seg.settings) if hi < a or lo > b} == {3.0}
+
+
+def test_repetitions_holding_a_varying_number_of_strokes_are_counted():
+    # a reach, one to three strokes there and back, and the return, seven times: no pattern of kinds repeats
+    # exactly, but every repetition starts with the reach and lasts about as long as the one before
+    reach, stroke = np.array([0.0, 0, 0, 0]), np.array([1.0, 0, 0.3, 0])
+    far = np.array([1.2, 0.8, 0.3, 0.3])
+    strokes = [2, 3, 2, 1, 2, 2, 3]
+    s = np.linspace(0, 1, 36, endpoint=False)
+    tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+    parts, starts, t = [np.repeat(reach[None], 45, axis=0)], [], 45
+    for r in strokes:
+        starts.append(t)
+        for a, b in [(reach, stroke), *[(stroke, far), (far, stroke)] * r, (stroke, reach)]:
+            parts.append(a + tau * (b - a))
+            t += len(s)
+    parts.append(np.repeat(reach[None], 45, axis=0))
+    X = np.concatenate(parts) + np.random.default_rng(0).normal(scale=1e-4, size=(t + 45, 4))
+    seg = core.segment(X, FPS, level="repetition")
+    reps = [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+    assert len(reps) == len(strokes)
+    assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
+    assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS

@@ -13,7 +13,8 @@ Three benchmarks:
   between them, sensor noise, at 30, 60 and 120 fps.  A one-movement cycle
   is a closed loop traced from rest to rest; in the *varying* regime each
   repetition is a reach, one to three strokes there and back, and the
-  return, so no pattern of kinds repeats exactly.  The truth: each repetition's
+  return, so no pattern of kinds repeats exactly; in *stirring*, turns of a
+  circle at an even speed, with no rest or slowing between them.  The truth: each repetition's
   start and the last one's end, and both ends of every non-repeated
   movement (they lie between pauses).  Scored by one-to-one F1 at 1/3 s and
   at a quarter of the take's median repetition (at least 0.1 s, at most
@@ -69,6 +70,8 @@ class Regime:
     noise: float = 0.002
     #: a cycle of a reach, 1-3 strokes there and back, and the return: repetitions hold 4-8 movements
     varying: bool = False
+    #: turns of a circle at an even speed (stirring), each 0.5-1.5 s: no rest or slowing between them
+    stirring: bool = False
 
 
 REGIMES = (
@@ -82,6 +85,7 @@ REGIMES = (
     Regime("noisy", "cycles of 1-4 movements, noise x5", noise=0.01),
     Regime("varying", "a reach, 1-3 strokes there and back, the return: 4-8 movements a repetition",
            varying=True),
+    Regime("stirring", "turns of a circle at an even speed, 0.5-1.5 s each, no slowing between them", stirring=True),
 )
 BY_NAME = {r.name: r for r in REGIMES}
 
@@ -108,6 +112,11 @@ class _Moves:
 
     def __init__(self) -> None:
         self.items: list[tuple[float, float, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.turns: list[tuple[float, float, np.ndarray, np.ndarray]] = []
+
+    def turn(self, start: float, duration: float, u: np.ndarray, v: np.ndarray) -> None:
+        """One turn of a circle at an even speed, from the pose it starts at back to it."""
+        self.turns.append((start, duration, u, v))
 
     def add(self, start: float, duration: float, step: np.ndarray, bulge: np.ndarray, loop: np.ndarray) -> None:
         self.items.append((start, duration, step, bulge, loop))
@@ -118,6 +127,10 @@ class _Moves:
             t = np.arange(n, dtype=np.float64)[:, None]
             m = synthetic.min_jerk((t - start) / duration)
             X += step * m + bulge * np.sin(np.pi * m) + loop * np.sin(2 * np.pi * m)
+        for start, duration, u, v in self.turns:
+            t = np.arange(n, dtype=np.float64)[:, None]
+            phase = 2 * np.pi * np.clip((t - start) / duration, 0.0, 1.0)
+            X += u * (np.cos(phase) - 1) + v * np.sin(phase)
         return X
 
 
@@ -162,6 +175,22 @@ def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> Repe
                 truth += [t, t + d]
                 pose = target
                 t += d + rng.uniform(*PAUSE) * fps
+            continue
+        if regime.stirring:
+            count = int(rng.integers(3, 31))
+            u = _perpendicular(rng, 0 * pose, 0.5 * typical)
+            v = _perpendicular(rng, u, 0.5 * typical)
+            base, phase, rate, start = rng.uniform(0.5, 1.5) * fps, rng.uniform(0, 2 * np.pi), rng.uniform(0.5, 2.0), t
+            for k in range(count):
+                amp = 1.0 + rng.uniform(-0.1, 0.1)
+                d = base * (1.0 + 0.2 * np.sin(phase + rate * 2 * np.pi * k / count))
+                truth.append(t)
+                moves.turn(t, d, amp * u, amp * v)
+                t += d
+            bouts.append(Bout(start, t, count, (t - start) / count))
+            truth.append(t)
+            direct = False
+            t += rng.uniform(*PAUSE) * fps
             continue
         m = 3 if regime.varying else int(rng.integers(regime.movements[0], regime.movements[1] + 1))
         count = int(rng.integers(3, 31))

@@ -11,6 +11,7 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.cosine`    velocities and cosine distance
 - :mod:`.hcc`       hierarchical cosine clustering (the method), with every row's level in the hierarchy
 - :mod:`.hccplus`   HCC+, the paper's hierarchy over where the body rests or slows (the default)
+- :mod:`.cycles`    HCC+'s cut once a turn where a movement goes round without slowing (stirring)
 - :mod:`.baselines` the paper's velocity and curvature baselines
 - :mod:`.settings`  every parameter, its default and range, once
 - :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity and level after the fact
@@ -48,7 +49,7 @@ on one person (bench/tune_hccplus.py) HCC+ scores 0.679 on subject 1 and
 0.734 on subject 2; it is first in every synthetic regime.
 """
 
-from . import baselines, cosine, features, hcc, hccplus, kinds, lowpass, pca, repetitions, tempo
+from . import baselines, cosine, cycles, features, hcc, hccplus, kinds, lowpass, pca, repetitions, tempo
 from .grouping import group
 from .pipeline import Segmentation, segment
 from .settings import METHODS, Settings
@@ -59,6 +60,7 @@ __all__ = [
     "Settings",
     "baselines",
     "cosine",
+    "cycles",
     "features",
     "group",
     "hcc",

@@ -33,6 +33,9 @@ it from primitives bounded by cues read off the reduced trajectory's speed:
   starting clusters exactly as the paper does, while they turn by at most
   the merge angle.  A dip is removed when the movements on either side go
   the same way, which is a hand slowing within one reach.
+- **turns** (:mod:`core.cycles`): a movement that goes round without resting
+  or slowing (stirring) is cut once a turn, where it comes back to the pose
+  it started from; these cuts are as strong as a deep dip.
 
 Every cut has a strength on one scale, in degrees, and a granularity of g
 keeps the cuts stronger than g (:func:`levels`): below 90, a dip's strength
@@ -57,7 +60,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy import signal
 
-from . import hcc
+from . import cycles, hcc
 from .baselines import runs, speed
 from .settings import DEFAULT_MERGE_ANGLE
 from .settings import threshold as _threshold
@@ -88,12 +91,13 @@ REST_FLOOR = 0.1
 @dataclass(frozen=True)
 class Cues:
     """Where HCC+ starts its hierarchy from, each sorted: rows cut at rests (with the length of each one's rest
-    in rows), at stops (deep dips) and at dips (left to the hierarchy)."""
+    in rows), at stops (deep dips) and at dips (left to the hierarchy); and which rows rest."""
 
     rests: np.ndarray
     rest_rows: np.ndarray
     stops: np.ndarray
     dips: np.ndarray
+    resting: np.ndarray
 
     @property
     def walls(self) -> np.ndarray:
@@ -143,7 +147,7 @@ def cues(
     none = np.empty(0, dtype=np.int64)
     moving = float(np.percentile(s, MOVING_PERCENTILE))
     if moving <= 0:
-        return Cues(none, none, none, none)
+        return Cues(none, none, none, none, np.ones(n, dtype=bool))
     short = max(1, round(gap * fps))
     # the speed is per row; ``rest`` 0 switches rests off, their floor with them
     resting_below = max(rest * moving, REST_FLOOR / fps) if rest > 0 else 0.0
@@ -182,7 +186,7 @@ def cues(
         # come near a stop is then within one movement (a hand slowing within one reach), not between two
         slowings = slowings[:0]
     dips = np.setdiff1d(np.union1d(slowings, brief), np.union1d(rows, stops))
-    return Cues(rows, lengths, stops.astype(np.int64), dips.astype(np.int64))
+    return Cues(rows, lengths, stops.astype(np.int64), dips.astype(np.int64), resting)
 
 
 def rest_levels(lengths: np.ndarray) -> np.ndarray:
@@ -201,15 +205,17 @@ def levels(Z: np.ndarray, fps: float, **constants: float) -> np.ndarray:
     ``settings.angle(level)``): a row is a boundary at ``t`` iff its level is > ``t``.
 
     Dips: the distance at which the hierarchy merges them, at most 1 (90 degrees), which stops (deep dips)
-    reach; rests: :func:`rest_levels`; 0 elsewhere.
+    reach; rests: :func:`rest_levels`; where a movement that goes round without slowing starts each turn
+    (:mod:`core.cycles`): 1, as a deep dip; 0 elsewhere.
     """
     found = cues(Z, fps, **constants)
     walls = found.walls
     cuts = np.union1d(walls, found.dips)
-    if cuts.size == 0:
-        return np.zeros(len(Z))
-    level = np.minimum(hcc.levels(Z, start=[0, *cuts.tolist()], walls=walls), 1.0)
-    level[found.rests] = rest_levels(found.rest_rows)
+    level = np.zeros(len(Z))
+    if cuts.size:
+        level = np.minimum(hcc.levels(Z, start=[0, *cuts.tolist()], walls=walls), 1.0)
+        level[found.rests] = rest_levels(found.rest_rows)
+    level[cycles.cut(Z, fps, walls, found.dips, found.resting)] = 1.0
     return level
 
 

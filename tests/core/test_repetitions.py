@@ -194,3 +194,21 @@ def test_repetitions_holding_a_varying_number_of_strokes_are_counted():
     assert len(reps) == len(strokes)
     assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
+
+
+def test_stirring_at_an_even_speed_is_cut_once_a_turn_and_each_turn_is_a_loop():
+    # twelve turns of a circle, each 0.8-1.2 s, never slowing: no rest or dip to cut at, yet twelve repetitions
+    t = np.concatenate([np.linspace(k, k + 1, round(60 * d), endpoint=False)
+                        for k, d in enumerate(1 + 0.2 * np.sin(np.arange(12)))])  # fmt: skip
+    circle = np.column_stack([np.cos(2 * np.pi * t), np.sin(2 * np.pi * t), 0.3 * np.sin(4 * np.pi * t), 0 * t])
+    X = np.vstack([np.repeat(circle[:1], 45, axis=0), circle, np.repeat(circle[:1], 45, axis=0)])
+    X += np.random.default_rng(0).normal(scale=1e-3, size=X.shape)
+    starts = 45 + np.flatnonzero(np.diff(np.floor(t)) > 0) + 1
+    prim = core.segment(X, FPS)
+    assert all(np.abs(prim.boundaries - s).min() <= 0.1 * FPS for s in starts)
+    seg = prim.at(level="repetition")
+    assert seg.repetition_count >= 11
+    assert seg.loops[seg.repetitions > 0].all()
+    # a hold's noise goes nowhere and comes back all the time: it is not cut into turns
+    hold = np.random.default_rng(1).normal(scale=1e-3, size=(600, 4))
+    assert core.segment(np.vstack([X, X[-1] + hold, X[::-1]]), FPS).boundaries.size <= 2 * prim.boundaries.size + 3

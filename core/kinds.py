@@ -107,7 +107,7 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     if float(np.median(sizes(P))) <= 0:
         return np.zeros(n, dtype=np.int64)
     # a root-mean-square distance over the moments, as a share of the larger path's size
-    size = _sizes_for_distance(P)
+    size = scales(P)
     leaders, owner = _leaders(P, size, LEADER_SHARE * tolerance)
     if len(leaders) == 1:
         group = np.zeros(1, dtype=np.int64)
@@ -124,16 +124,17 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     return number[raw]
 
 
-def apart(P: np.ndarray, lag: int) -> np.ndarray:
+def apart(P: np.ndarray, lag: int, size: np.ndarray | None = None) -> np.ndarray:
     """:func:`cluster`'s dissimilarity between each path of ``P`` (one take's, in order) and the one ``lag``
-    after it (``len(P) - lag`` values): what a repetition's period is read from, without the whole matrix."""
+    after it (``len(P) - lag`` values): what a repetition's period is read from, without the whole matrix
+    (``size``: the paths' :func:`scales`, when the caller has them for a larger set of paths)."""
     if not 0 < lag < len(P):
         return np.empty(0)
-    size = _sizes_for_distance(P)
+    size = scales(P) if size is None else size
     return np.linalg.norm(P[lag:] - P[:-lag], axis=1) / np.maximum(size[lag:], size[:-lag])
 
 
-def _sizes_for_distance(P: np.ndarray) -> np.ndarray:
+def scales(P: np.ndarray) -> np.ndarray:
     """Each path's size as the dissimilarities divide by: at least :data:`FLOOR` of the median, as a norm."""
     size = sizes(P)
     return np.maximum(size, max(FLOOR * float(np.median(size)), 1e-300)) * np.sqrt(POINTS)

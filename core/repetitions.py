@@ -35,6 +35,7 @@ jumps where it wraps by no more than that many frames of its own motion.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -103,14 +104,14 @@ def _repeats(kinds: np.ndarray, period: int) -> np.ndarray:
     return out
 
 
-def _period(P: np.ndarray, first: int, period: int, count: int, max_period: int) -> int:
-    """The period of a bout found at ``period`` (its primitives' paths ``P``, :func:`core.kinds.paths`): a
-    multiple of it when the primitives one multiple apart are far more alike (:data:`HALVING`) than those one
-    period apart, as in a cycle whose two halves are alike."""
+def _period(P: np.ndarray, size: np.ndarray, first: int, period: int, count: int, max_period: int) -> int:
+    """The period of a bout found at ``period`` (its primitives' paths ``P``, :func:`core.kinds.paths`, and
+    their :func:`core.kinds.scales`): a multiple of it when the primitives one multiple apart are far more
+    alike (:data:`HALVING`) than those one period apart, as in a cycle whose two halves are alike."""
     end = first + period * count
 
     def unlike(lag: int) -> float:
-        return float(np.mean(_kinds.apart(P, lag)[first : end - lag]))
+        return float(np.mean(_kinds.apart(P[first:end], lag, size[first:end])))
 
     lags = [period * m for m in range(2, max_period // period + 1) if period * count >= 2 * period * m]
     if not lags:
@@ -164,12 +165,18 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
     :data:`SHARED_KINDS` of its kinds.  Returns what the run is worth (:func:`_better`, in primitives) and
     its repetitions (primitive ranges [a, b))."""
     best: tuple[float, int, list[tuple[int, int]]] = (0.0, 0, [])
-    for kind in np.unique(work[work >= 0]).tolist():
-        at = np.flatnonzero(work == kind)
+    free = np.flatnonzero(work >= 0)
+    taken = np.concatenate([[0], np.cumsum(work < 0)])  # taken[j]: primitives before j already in a bout
+    order = free[np.argsort(work[free], kind="stable")]  # every free primitive, by kind, in take order
+    starts = np.flatnonzero(np.diff(work[order], prepend=-1, append=-1))
+    for lo, hi in itertools.pairwise(starts.tolist()):
+        if hi - lo <= MIN_VARYING:  # too few occurrences to come back MIN_VARYING times
+            continue
+        at = order[lo:hi]
         run: list[tuple[int, int]] = []
         shares: list[float] = []
         for a, b in zip(at[:-1].tolist(), at[1:].tolist(), strict=True):
-            ok = 2 <= b - a <= MAX_HELD and bool((work[a:b] >= 0).all())
+            ok = 2 <= b - a <= MAX_HELD and taken[b] == taken[a]
             share = _shared(work, rows, run[-1], (a, b)) if ok and run else 0.0
             if not ok or (run and share < SHARED_KINDS):
                 best = _better(best, run, shares)
@@ -215,6 +222,7 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
     primitive j (the take's ends: infinite); ``slowness``: the body's speed where each primitive starts,
     for the phase."""
     kinds = np.asarray(kinds, dtype=np.int64)
+    size = _kinds.scales(P)
     work = kinds.copy()
     n = len(work)
     taken = np.zeros(n, dtype=bool)
@@ -245,7 +253,7 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
                 options.append((float(np.mean(slowness[i + q + p * np.arange(rq)])), q, rq))
         _, q, r = min(options)
         first = i + q
-        period = _period(P, first, p, r, max_period)
+        period = _period(P, size, first, p, r, max_period)
         r = r * p // period
         reps = _extend(kinds, rows, edges, taken, [(first + k * period, first + (k + 1) * period)
                                                    for k in range(r)], period)  # fmt: skip

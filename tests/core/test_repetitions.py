@@ -114,9 +114,10 @@ def test_a_period_whose_halves_are_alike_is_read_at_its_full_length():
     base = rng.normal(size=(4, kinds.POINTS * 2))
     base[2] = base[0] + 0.3 * rng.normal(size=base.shape[1])
     base[3] = base[1] + 0.3 * rng.normal(size=base.shape[1])
-    assert repetitions._period(np.tile(base, (4, 1)), 0, 2, 8, 8) == 4
+    P = np.tile(base, (4, 1))
+    assert repetitions._period(P, kinds.scales(P), 0, 2, 8, 8) == 4
     alike = np.tile(base[:2], (8, 1))
-    assert repetitions._period(alike, 0, 2, 8, 8) == 2
+    assert repetitions._period(alike, kinds.scales(alike), 0, 2, 8, 8) == 2
 
 
 def test_paths_sample_each_segment_at_the_same_moments_whatever_its_length():

@@ -418,8 +418,8 @@ def anchored_table() -> str:
     shipped = {"STEADY": rep.STEADY, "SHARED_KINDS": rep.SHARED_KINDS, "ANCHORED_OVER": rep.ANCHORED_OVER,
                "MIN_VARYING": rep.MIN_VARYING}  # fmt: skip
     trials = [("without it", {"MIN_VARYING": 10**9}), ("shipped", {}), ("steady within 1.5x", {"STEADY": 1.5}),
-              ("sharing half the kinds", {"SHARED_KINDS": 0.5}), ("taken whenever it covers more",
-              {"ANCHORED_OVER": 1.0})]  # fmt: skip
+              ("sharing half the kinds", {"SHARED_KINDS": 0.5}),
+              ("taken only when it covers 1.5x as much as an exact repeat", {"ANCHORED_OVER": 1.5})]  # fmt: skip
     rows = ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
     try:
         for name, change in trials:

@@ -17,8 +17,8 @@ inside it.
 Repetitions whose primitives vary (a reach, one to three strokes, the
 return) make a bout too (:func:`_anchored`): one kind recurs in a row, each
 repetition lasting about as long as the one before and sharing kinds with
-it.  Such a run is taken before an exact repeat only when it covers far
-more (:data:`ANCHORED_OVER`): an exact repeat is the stronger evidence.
+it.  Such a run is taken before an exact repeat when it covers more
+(:data:`ANCHORED_OVER`).
 
 The phase (:data:`PHASE`): every repetition of a bout starts at the same
 point of its cycle, where the bout's first full repetition starts; the other
@@ -71,8 +71,9 @@ MIN_VARYING = 3
 #: ... each lasting within this factor of the one before, and sharing at least this share of its kinds
 STEADY = 2.0
 SHARED_KINDS = 0.3
-#: such a run is taken before an exact repeat of a pattern only when it covers this many times as many primitives
-ANCHORED_OVER = 1.5
+#: such a run is taken before an exact repeat of a pattern when it covers this many times as many primitives
+#: (1: whenever it covers more; 1.5 scored lower on the varying regime, ``anchored_table``)
+ANCHORED_OVER = 1.0
 
 
 @dataclass(frozen=True)

@@ -157,6 +157,22 @@ def group_table() -> str:
                  [[str(len(takes)), f"{count:,}", str(kinds), f"{seconds:.2f}", f"{peak / 1e6:.0f}"]])  # fmt: skip
 
 
+def level_table() -> str:
+    """Detect and the switch to the repetition level on a 27-minute take of repeated work (100,000 frames)."""
+    import repetitions
+
+    take = repetitions.generate("mixed", 0, seconds=1600)
+    start = time.perf_counter()
+    seg = core.segment(take.features, take.fps)
+    detect = time.perf_counter() - start
+    start = time.perf_counter()
+    switched = seg.at(level="repetition")
+    switch = time.perf_counter() - start
+    return table(["frames", "primitives", "repetitions", "Detect s", "level switch s", "switch / Detect"],
+                 [[f"{len(take.features):,}", str(len(seg.segments)), str(switched.repetition_count),
+                   f"{detect:.2f}", f"{switch:.2f}", f"{switch / detect:.2f}"]])  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="stop the scaling table at 10^5 rows")
@@ -174,6 +190,9 @@ def main() -> None:
     print("core.group (kinds across takes) on 10,000 primitives:")
     print(group_table())
     print("targets: <= 5 s and <= 1 GB")
+    print()
+    print("the repetition level from the cache on a take of 100,000 frames:")
+    print(level_table())
 
 
 if __name__ == "__main__":

@@ -3,12 +3,12 @@
 HCC+ cuts where the body rests or slows down.  A hand that stirs at an even
 speed does neither, so a minute of stirring would be one primitive, and the
 repetition level would find nothing to repeat.  Inside each stretch between
-the rests and stops that HCC+ leaves nearly whole (fewer dips than turns:
-a cycle HCC+ already cuts at its slowings keeps those), a turn ends where the body, having gone far from the pose the
-stretch started from (:data:`AWAY`), comes back nearest to it
-(:data:`RETURN`); a stretch that comes back at least :data:`MIN_TURNS` - 1
-times is cut there, so every turn starts at the same point of its cycle
-whatever its tempo.
+the rests and stops that HCC+ leaves nearly whole (fewer dips than turns: a
+cycle HCC+ already cuts at its slowings keeps those), a turn ends where the
+body, having gone far from the pose the stretch started from (:data:`AWAY`),
+comes back nearest to it (:data:`RETURN`); a stretch that comes back at
+least :data:`MIN_TURNS` - 1 times is cut there, so every turn starts at the
+same point of its cycle whatever its tempo.
 """
 
 from __future__ import annotations

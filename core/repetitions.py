@@ -224,10 +224,16 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
     for the phase."""
     kinds = np.asarray(kinds, dtype=np.int64)
     size = _kinds.scales(P)
-    work = kinds.copy()
+    work = kinds.copy()  # a primitive taken into a bout gets a kind below 0 of its own: it matches nothing again
     n = len(work)
-    taken = np.zeros(n, dtype=bool)
-    found = []
+    found: list[list[tuple[int, int]]] = []
+
+    def take(reps: list[tuple[int, int]], period: int) -> None:
+        reps = _extend(kinds, rows, edges, work < 0, reps, period)
+        for a, b in reps:
+            work[a:b] = -1 - np.arange(a, b)
+        found.append(reps)
+
     while True:
         best = None
         for p in range(1, min(max_period, n // min_repeats) + 1):
@@ -238,11 +244,7 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
                 best = (int(cover[i]), i, p, int(reps[i]))
         varying, held = _anchored(work, rows)
         if varying > ANCHORED_OVER * (best[0] if best else 0):
-            reps = _extend(kinds, rows, edges, taken, held, max(b - a for a, b in held))
-            for a, b in reps:
-                taken[a:b] = True
-                work[a:b] = -1 - np.arange(a, b)
-            found.append(reps)
+            take(held, max(b - a for a, b in held))
             continue
         if best is None:
             break
@@ -256,12 +258,7 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
         first = i + q
         period = _period(P, size, first, p, r, max_period)
         r = r * p // period
-        reps = _extend(kinds, rows, edges, taken, [(first + k * period, first + (k + 1) * period)
-                                                   for k in range(r)], period)  # fmt: skip
-        for a, b in reps:
-            taken[a:b] = True
-            work[a:b] = -1 - np.arange(a, b)  # matches nothing again
-        found.append(reps)
+        take([(first + k * period, first + (k + 1) * period) for k in range(r)], period)
     return sorted(found)
 
 

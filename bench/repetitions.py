@@ -40,8 +40,12 @@ slowest phase).
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import functools
+from collections.abc import Iterator
 from dataclasses import dataclass
+from types import ModuleType
 
 import labels
 import numpy as np
@@ -345,41 +349,52 @@ def regimes_text() -> str:
     return "\n".join(f"- *{r.name}*: {r.description}" for r in REGIMES)
 
 
+@functools.cache
+def tuning_takes() -> dict[str, list[RepeatedTake]]:
+    """Every regime's takes on the tuning seeds, made once for all the tables that choose a constant."""
+    return {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
+
+
+@contextlib.contextmanager
+def constants(module: ModuleType, **values: object) -> Iterator[None]:
+    """``module``'s constants set to ``values`` for the block, and put back after it."""
+    kept = {name: getattr(module, name) for name in values}
+    try:
+        for name, value in values.items():
+            setattr(module, name, value)
+        yield
+    finally:
+        for name, value in kept.items():
+            setattr(module, name, value)
+
+
 def phase_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     """The two phase rules side by side (strict F1, phase-free F1, counts exact), every regime pooled."""
     takes = [generate(r, s) for r in REGIMES for s in seeds]
     rows = ["| phase rule | strict | phase-free | count exact |", "|---|---:|---:|---:|"]
-    kept = core.repetitions.PHASE
-    try:
-        for rule, text in (("start", "where the first full repetition starts (shipped)"),
-                           ("slowest", "the slowest point of the cycle")):  # fmt: skip
-            core.repetitions.PHASE = rule
+    for rule, text in (("start", "where the first full repetition starts (shipped)"),
+                       ("slowest", "the slowest point of the cycle")):  # fmt: skip
+        with constants(core.repetitions, PHASE=rule):
             got = score(METHODS[0], takes)
-            rows.append(f"| {text} | {got['strict']:.3f} | {got['free']:.3f} | {got['exact']:.2f} |")
-    finally:
-        core.repetitions.PHASE = kept
+        rows.append(f"| {text} | {got['strict']:.3f} | {got['free']:.3f} | {got['exact']:.2f} |")
     return "\n".join(rows)
 
 
 def tolerance_table(values: tuple[float, ...] = (0.3, 0.35, 0.45, 0.6)) -> str:
     """How the kinds' tolerance was chosen: each value's ARI per person and its worst phase-free F1 over the
     repeated-work tuning seeds."""
-    takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
+    takes = tuning_takes()
     recordings = labels.load()
     feats = [labels.rotation_features(r.markers) for r in recordings]
     people = labels.people(recordings)
     rows = ["| tolerance | " + " | ".join(f"ARI {p}" for p in people) + " | worst regime (tuning seeds) |",
             "|---:|" + "---:|" * (len(people) + 1)]  # fmt: skip
-    kept = core.kinds.TOLERANCE
-    try:
-        for value in values:
-            core.kinds.TOLERANCE = value
+    for value in values:
+        with constants(core.kinds, TOLERANCE=value):
             ari = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx])[0] for idx in people.values()]
             worst = min(score(METHODS[0], t)["free"] for t in takes.values())
-            mark = " (shipped)" if value == kept else ""
-            rows.append(f"| {value:g}{mark} | " + " | ".join(f"{a:.3f}" for a in ari) + f" | {worst:.3f} |")
-    finally:
-        core.kinds.TOLERANCE = kept
+        mark = " (shipped)" if value == core.kinds.TOLERANCE else ""
+        rows.append(f"| {value:g}{mark} | " + " | ".join(f"{a:.3f}" for a in ari) + f" | {worst:.3f} |")
     return "\n".join(rows)
 
 
@@ -389,48 +404,37 @@ def window_table(values: tuple[float, ...] = (2.0, 4.0, 8.0, 1e9)) -> str:
     from mocapseg.core import features
     from mocapseg.dev import bvh
 
-    takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
+    takes = tuning_takes()
     real = [(labels.rotation_features(r.markers), labels.FPS) for r in labels.load()]
     for path in sorted((synthetic.ROOT / "tests" / "data").glob("*.bvh")):
         take = bvh.read(path)
         real.append((features.stack(take.bones()), take.fps))
     rows = ["| window | " + " | ".join(takes) + " | worst | real takes above 3 Hz |",
             "|---:|" + "---:|" * (len(takes) + 2)]  # fmt: skip
-    kept = core.tempo.WINDOW_S
-    try:
-        for value in values:
-            core.tempo.WINDOW_S = value
+    for value in values:
+        with constants(core.tempo, WINDOW_S=value):
             f1 = [score(METHODS[0], t)["free"] for t in takes.values()]
             raised = sum(core.segment(X, fps).cutoff_hz > core.Settings().cutoff_hz for X, fps in real)
-            name = "whole take" if value >= 1e9 else f"{value:g} s" + (" (shipped)" if value == kept else "")
-            rows.append(f"| {name} | " + " | ".join(f"{v:.3f}" for v in f1)
-                        + f" | {min(f1):.3f} | {raised} of {len(real)} |")  # fmt: skip
-    finally:
-        core.tempo.WINDOW_S = kept
+        shipped = " (shipped)" if value == core.tempo.WINDOW_S else ""
+        name = "whole take" if value >= 1e9 else f"{value:g} s{shipped}"
+        rows.append(f"| {name} | " + " | ".join(f"{v:.3f}" for v in f1)
+                    + f" | {min(f1):.3f} | {raised} of {len(real)} |")  # fmt: skip
     return "\n".join(rows)
 
 
 def anchored_table() -> str:
     """How the rule for repetitions of varying content was chosen: phase-free F1 (and counts exact) per regime
     on the tuning seeds, without it, as shipped, and with one constant changed at a time."""
-    takes = {r.name: [generate(r, s) for s in TUNE_SEEDS] for r in REGIMES}
-    rep = core.repetitions
-    shipped = {"STEADY": rep.STEADY, "SHARED_KINDS": rep.SHARED_KINDS, "ANCHORED_OVER": rep.ANCHORED_OVER,
-               "MIN_VARYING": rep.MIN_VARYING}  # fmt: skip
+    takes = tuning_takes()
     trials = [("without it", {"MIN_VARYING": 10**9}), ("shipped", {}), ("steady within 1.5x", {"STEADY": 1.5}),
               ("sharing half the kinds", {"SHARED_KINDS": 0.5}),
               ("taken only when it covers 1.5x as much as an exact repeat", {"ANCHORED_OVER": 1.5})]  # fmt: skip
     rows = ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
-    try:
-        for name, change in trials:
-            for key, value in {**shipped, **change}.items():
-                setattr(rep, key, value)
+    for name, change in trials:
+        with constants(core.repetitions, **change):
             got = [score(METHODS[0], t) for t in takes.values()]
-            rows.append(f"| {name} | " + " | ".join(f"{g['free']:.3f} ({g['exact']:.2f})" for g in got)
-                        + f" | {min(g['free'] for g in got):.3f} |")  # fmt: skip
-    finally:
-        for key, value in shipped.items():
-            setattr(rep, key, value)
+        rows.append(f"| {name} | " + " | ".join(f"{g['free']:.3f} ({g['exact']:.2f})" for g in got)
+                    + f" | {min(g['free'] for g in got):.3f} |")  # fmt: skip
     return "\n".join(rows)
 
 

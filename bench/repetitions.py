@@ -438,6 +438,23 @@ def anchored_table() -> str:
     return "\n".join(rows)
 
 
+def fast_table() -> str:
+    """How a fast rhythm's two rules were chosen: phase-free F1 per regime on the tuning seeds as shipped, with
+    its own components not kept in the PCA (``core.pca.FAST_SHARE``), and with one constant changed."""
+    takes = tuning_takes()
+    trials = [("shipped", core.tempo, {}),
+              ("its components not kept", core.pca, {"FAST_SHARE": float("inf")}),
+              ("components carrying a tenth of its velocity kept too", core.pca, {"FAST_SHARE": 0.1}),
+              ("cutoffs cross-faded over 0.25 s", core.tempo, {"RAMP_S": 0.25}),
+              ("cutoffs cross-faded over 2 s", core.tempo, {"RAMP_S": 2.0})]  # fmt: skip
+    rows = ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
+    for name, module, change in trials:
+        with constants(module, **change):
+            got = [score(METHODS[0], t)["free"] for t in takes.values()]
+        rows.append(f"| {name} | " + " | ".join(f"{g:.3f}" for g in got) + f" | {min(got):.3f} |")
+    return "\n".join(rows)
+
+
 # --- gait cycles of real walks ----------------------------------------------------------------------
 
 #: the walks in tests/data and their feet (left, right), as the files name them
@@ -587,3 +604,4 @@ if __name__ == "__main__":
     print(tolerance_table())
     print(window_table())
     print(anchored_table())
+    print(fast_table())

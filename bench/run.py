@@ -327,6 +327,7 @@ def main() -> None:
     phases = repetitions.phase_table()
     windows = repetitions.window_table()
     anchored = repetitions.anchored_table()
+    fast = repetitions.fast_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -414,10 +415,19 @@ Which point of the cycle each repetition starts at, every regime pooled:
 {phases}
 
 How long a window HCC+ reads each part's tempo in (`core.tempo.WINDOW_S`; each window is filtered at
-no less than 1.5 × its own tempo, neighbours cross-faded), phase-free F1 on the tuning seeds, and how
-many real takes (the labelled recordings and `tests/data`) a length filters above 3 Hz anywhere:
+no less than 1.5 × its own tempo, each row at the highest cutoff of its windows), phase-free F1 on the
+tuning seeds, and how many real takes (the labelled recordings and `tests/data`) a length filters above
+3 Hz anywhere:
 
 {windows}
+
+A rhythm fast enough to raise the cutoff also keeps 80 % of its own velocity in the principal components
+(`core.pca.FAST_SHARE`: adding those that each carry a quarter of it or more), and where the cutoff
+changes the two filtered takes are cross-faded over `core.tempo.RAMP_S` (1 s); phase-free F1 on the
+tuning seeds with one of them changed (no real take raises its cutoff, so none of them changes a real
+take):
+
+{fast}
 
 How the rule for repetitions of varying content (a kind that comes back, `core.repetitions._anchored`)
 was chosen: phase-free F1 (counts exact) per regime on the tuning seeds, without it, as shipped, and

@@ -7,7 +7,7 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.features`  joint rotations -> continuous feature rows
 - :mod:`.lowpass`   zero-phase Butterworth low-pass
 - :mod:`.tempo`     a take's tempo, and the cutoff that keeps it (HCC+)
-- :mod:`.pca`       principal components up to a variance share
+- :mod:`.pca`       principal components up to a variance share (and a fast rhythm's own, HCC+)
 - :mod:`.cosine`    velocities and cosine distance
 - :mod:`.hcc`       hierarchical cosine clustering (the method), with every row's level in the hierarchy
 - :mod:`.hccplus`   HCC+, the paper's hierarchy over where the body rests or slows (the default)

@@ -1,10 +1,17 @@
-"""Principal components up to a share of variance (step 3 of the paper)."""
+"""Principal components up to a share of variance (step 3 of the paper), and for HCC+ those a fast rhythm moves in."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
 import numpy as np
+
+#: a rhythm that raises the cutoff (:func:`core.tempo.raised`) also keeps ``variance`` of its own velocity in the
+#: components, adding those that carry at least this share of it each: the fewest that reach the take's
+#: variance are where the body goes, and a quick small stroke moves little but fast.  Any share from 0.15 to
+#: 0.3 scores the same on the repeated-work tuning seeds (bench/repetitions.py); 0.1 adds components that
+#: hold the noise of a fast bout and fills the dips between its loops
+FAST_SHARE = 0.25
 
 
 @dataclass(frozen=True)
@@ -18,8 +25,9 @@ class Reduction:
     axes: np.ndarray | None = None
 
 
-def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
-    """Project centred rows onto the fewest components explaining >= ``variance``.
+def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None) -> Reduction:
+    """Project centred rows onto the fewest components explaining >= ``variance``, and, where rows are marked
+    ``fast``, onto those that carry what moves there too (:data:`FAST_SHARE`).
 
     The components come from the SVD of the centred scatter matrix
     (dims x dims), which gives the same components and variances as the SVD
@@ -34,9 +42,20 @@ def reduce(X: np.ndarray, variance: float = 0.8) -> Reduction:
     total = power.sum()
     if total <= 1e-300:
         return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0, np.zeros((1, X.shape[1])))
-    k, share = kept(power, variance)
+    k, _ = kept(power, variance)
+    chosen = list(range(k))
+    if fast is not None and fast[1:].any():
+        d = np.diff(X, axis=0)[fast[1:]]
+        energy = np.einsum("ij,jk,ik->i", Vt, d.T @ d, Vt)  # each component's share of the fast rows' velocity
+        for j in np.argsort(-energy, kind="stable").tolist():
+            if energy[chosen].sum() >= variance * energy.sum() or energy[j] < FAST_SHARE * energy.sum():
+                break
+            if j >= k:
+                chosen.append(j)
+        chosen.sort()
+    axes = Vt[chosen]
     # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC
-    return Reduction(np.ascontiguousarray((Vt[:k] @ centred.T).T), k, share, Vt[:k])
+    return Reduction(np.ascontiguousarray((axes @ centred.T).T), len(chosen), float(power[chosen].sum() / total), axes)
 
 
 def kept(power: np.ndarray, variance: float) -> tuple[int, float]:

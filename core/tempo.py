@@ -2,14 +2,18 @@
 
 HCC+ reads the tempo in windows of :data:`WINDOW_S`, half overlapping, so a
 fast bout in an otherwise slow take (beating eggs between two reaches) keeps
-its beats: each window is filtered at its own cutoff and neighbouring windows
-are cross-faded with Hann weights.  A take whose every window keeps the
-setting's cutoff is filtered once, exactly as the paper filters it.
+its beats: each row is filtered at the highest cutoff of the windows it lies
+in (a rhythm's first beats share a window with the slow movement before
+them), and where the cutoff changes the two are cross-faded over
+:data:`RAMP_S`.  A take whose every window keeps the setting's cutoff is
+filtered once, exactly as the paper filters it.  Such a rhythm also keeps
+its own components in the PCA (:data:`core.pca.FAST_SHARE`).
 """
 
 from __future__ import annotations
 
 import numpy as np
+from scipy.ndimage import uniform_filter1d
 
 from .lowpass import lowpass
 from .settings import Settings
@@ -25,6 +29,9 @@ TEMPO_FLOOR_HZ = 0.2
 TEMPO_PROMINENCE = 10.0
 #: the tempo is read in windows this long (seconds), half overlapping
 WINDOW_S = 4.0
+#: where a row's cutoff changes, the two are cross-faded over this long (seconds); 0.25 to 2 s score alike on
+#: the repeated-work tuning seeds (bench/repetitions.py)
+RAMP_S = 1.0
 #: a window's cutoff is rounded down to a multiple of this (Hz), so a take is filtered at a few cutoffs
 STEP_HZ = 0.5
 
@@ -72,18 +79,31 @@ def cutoffs(X: np.ndarray, fps: float, settings: Settings) -> list[tuple[int, in
     return out
 
 
-def filtered(X: np.ndarray, fps: float, settings: Settings) -> tuple[np.ndarray, float]:
-    """``X`` low-passed (zero-phase) at each window's cutoff (:func:`cutoffs`), the windows cross-faded with
-    Hann weights; and the highest cutoff used."""
-    parts = cutoffs(X, fps, settings)
+def raised(parts: list[tuple[int, int, float]], frames: int, base: float) -> np.ndarray:
+    """Which of ``frames`` rows lie in a window of ``parts`` (:func:`cutoffs`) filtered above ``base``."""
+    out = np.zeros(frames, dtype=bool)
+    for a, b, c in parts:
+        if c > base:
+            out[a:b] = True
+    return out
+
+
+def filtered(X: np.ndarray, fps: float, settings: Settings,
+             parts: list[tuple[int, int, float]] | None = None) -> tuple[np.ndarray, float]:  # fmt: skip
+    """``X`` low-passed (zero-phase), each row at the highest cutoff of the windows it lies in (``parts``,
+    default :func:`cutoffs`), cross-faded over :data:`RAMP_S` where that changes; and the highest cutoff
+    used."""
+    parts = cutoffs(X, fps, settings) if parts is None else parts
     used = sorted({c for *_, c in parts})
     if len(used) == 1:
         return lowpass(X, fps, used[0], settings.filter_order), used[0]
     at = {c: lowpass(X, fps, c, settings.filter_order) for c in used}
+    row = np.zeros(len(X))
+    for a, b, c in parts:  # each row at the highest cutoff of the windows it lies in
+        row[a:b] = np.maximum(row[a:b], c)
+    ramp = max(1, round(RAMP_S * fps))
     total = np.zeros_like(X, dtype=float)
-    weight = np.zeros(len(X))
-    for a, b, c in parts:
-        h = np.hanning(b - a + 2)[1:-1]
-        total[a:b] += h[:, None] * at[c][a:b]
-        weight[a:b] += h
-    return total / weight[:, None], used[-1]
+    for c in used:
+        w = uniform_filter1d((row == c).astype(float), ramp, mode="nearest")
+        total += w[:, None] * at[c]
+    return total, used[-1]

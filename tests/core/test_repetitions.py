@@ -213,3 +213,32 @@ def test_stirring_at_an_even_speed_is_cut_once_a_turn_and_each_turn_is_a_loop():
     # a hold's noise goes nowhere and comes back all the time: it is not cut into turns
     hold = np.random.default_rng(1).normal(scale=1e-3, size=(600, 4))
     assert core.segment(np.vstack([X, X[-1] + hold, X[::-1]]), FPS).boundaries.size <= 2 * prim.boundaries.size + 3
+
+
+def test_a_fast_small_rhythm_keeps_its_own_components():
+    # twelve large reaches, and among them four seconds of small beats at four beats a second in joints the
+    # reaches never move: the beats hold a sliver of the take's variance, so the fewest components reaching
+    # 80 % of it are the reaches' and the beats would be a hold; a rhythm that raises the cutoff keeps 80 % of
+    # its own velocity in the components as well
+    rng = np.random.default_rng(1)
+    s = np.linspace(0, 1, 60)
+    tau = 10 * s**3 - 15 * s**4 + 6 * s**5
+    pose, parts, beat_rows = np.zeros(5), [np.zeros((45, 5))], (0, 0)
+    for k, target in enumerate(rng.normal(size=(12, 3))):
+        target = np.r_[target, 0.0, 0.0]
+        parts += [pose + (target - pose) * tau[:, None], np.repeat(target[None], 30, axis=0)]
+        pose = target
+        if k == 5:
+            t = np.arange(int(4 * FPS)) / FPS
+            start = sum(map(len, parts))
+            beat_rows = (start, start + len(t))
+            beats = np.column_stack([0 * t, 0 * t, 0 * t, 0.2 * np.sin(8 * np.pi * t), 0.1 * np.sin(8 * np.pi * t)])
+            parts += [pose + beats, np.repeat(pose[None], 30, axis=0)]
+    X = np.vstack(parts)
+    X += rng.normal(scale=2e-3, size=X.shape)
+    seg = core.segment(X, FPS)
+    a, b = beat_rows
+    assert ((seg.boundaries > a) & (seg.boundaries < b)).sum() >= 12
+    assert core.pca.reduce(core.lowpass.lowpass(X, FPS, 3.0, 5), 0.8).components < seg.components
+    paper = core.segment(X, FPS, method="hcc")
+    assert paper.components == core.pca.reduce(core.lowpass.lowpass(X, FPS, 3.0, 5), 0.8).components

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: a rhythm that raises the cutoff (:func:`core.tempo.raised`) also keeps ``variance`` of its own velocity in the
+#: a rhythm that raises the cutoff (:func:`core.tempo.per_row`) also keeps ``variance`` of its own velocity in the
 #: components, adding those that carry at least this share of it each: the fewest that reach the take's
 #: variance are where the body goes, and a quick small stroke moves little but fast.  Any share from 0.15 to
 #: 0.3 scores the same on the repeated-work tuning seeds (bench/repetitions.py); 0.1 adds components that

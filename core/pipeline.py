@@ -238,10 +238,10 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     # would filter to themselves and add no variance, so they are left out
     moving = np.flatnonzero((X != X[0]).any(axis=0))
     columns = X[:, moving] if moving.size else X[:, :1]
-    parts = tempo.cutoffs(columns, fps, settings)
-    filtered, cutoff = tempo.filtered(columns, fps, settings, parts)
+    row_cutoffs = tempo.per_row(columns, fps, settings)
+    filtered, cutoff = tempo.filtered(columns, fps, settings, row_cutoffs)
     t1 = time.perf_counter()
-    reduction = reduce(filtered, settings.variance, tempo.raised(parts, len(columns), settings.cutoff_hz))
+    reduction = reduce(filtered, settings.variance, row_cutoffs > settings.cutoff_hz)
     basis = np.zeros((reduction.components, X.shape[1]))
     basis[:, moving if moving.size else [0]] = reduction.axes
     t2 = time.perf_counter()

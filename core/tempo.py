@@ -79,31 +79,26 @@ def cutoffs(X: np.ndarray, fps: float, settings: Settings) -> list[tuple[int, in
     return out
 
 
-def raised(parts: list[tuple[int, int, float]], frames: int, base: float) -> np.ndarray:
-    """Which of ``frames`` rows lie in a window of ``parts`` (:func:`cutoffs`) filtered above ``base``."""
-    out = np.zeros(frames, dtype=bool)
-    for a, b, c in parts:
-        if c > base:
-            out[a:b] = True
+def per_row(X: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
+    """Each row's cutoff: the highest of the windows it lies in (:func:`cutoffs`), as a rhythm's first beats
+    share a window with the slow movement before them."""
+    out = np.zeros(len(X))
+    for a, b, c in cutoffs(X, fps, settings):
+        out[a:b] = np.maximum(out[a:b], c)
     return out
 
 
 def filtered(X: np.ndarray, fps: float, settings: Settings,
-             parts: list[tuple[int, int, float]] | None = None) -> tuple[np.ndarray, float]:  # fmt: skip
-    """``X`` low-passed (zero-phase), each row at the highest cutoff of the windows it lies in (``parts``,
-    default :func:`cutoffs`), cross-faded over :data:`RAMP_S` where that changes; and the highest cutoff
-    used."""
-    parts = cutoffs(X, fps, settings) if parts is None else parts
-    used = sorted({c for *_, c in parts})
+             rows: np.ndarray | None = None) -> tuple[np.ndarray, float]:  # fmt: skip
+    """``X`` low-passed (zero-phase), each row at its own cutoff (``rows``, default :func:`per_row`),
+    cross-faded over :data:`RAMP_S` where that changes; and the highest cutoff used."""
+    rows = per_row(X, fps, settings) if rows is None else rows
+    used = np.unique(rows).tolist()
     if len(used) == 1:
         return lowpass(X, fps, used[0], settings.filter_order), used[0]
-    at = {c: lowpass(X, fps, c, settings.filter_order) for c in used}
-    row = np.zeros(len(X))
-    for a, b, c in parts:  # each row at the highest cutoff of the windows it lies in
-        row[a:b] = np.maximum(row[a:b], c)
     ramp = max(1, round(RAMP_S * fps))
     total = np.zeros_like(X, dtype=float)
     for c in used:
-        w = uniform_filter1d((row == c).astype(float), ramp, mode="nearest")
-        total += w[:, None] * at[c]
+        w = uniform_filter1d((rows == c).astype(float), ramp, mode="nearest")
+        total += w[:, None] * lowpass(X, fps, c, settings.filter_order)
     return total, used[-1]

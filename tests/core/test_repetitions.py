@@ -147,24 +147,31 @@ def test_a_fast_rhythm_is_not_filtered_away():
     assert core.segment(cycles(TRIANGLE, 5)[0], FPS).cutoff_hz == 3.0  # an everyday tempo keeps 3 Hz
 
 
-def test_a_fast_bout_in_a_slow_take_keeps_its_beats():
-    # twelve one-second reaches between pauses, and after the sixth, three seconds of beating at four beats a
-    # second: the whole take's tempo is the reaches' (below 1 Hz), but the beats' windows are filtered above it
-    rng = np.random.default_rng(0)
+def reaches_with_beats(seed: int, dims: int, seconds: float, beat) -> tuple[np.ndarray, tuple[int, int]]:
+    """Twelve one-second reaches in the first three columns of ``dims``, between pauses, and after the sixth
+    ``seconds`` of ``beat(t)`` (rows x ``dims``) added to the pose; with noise.  The take and the beats' rows."""
+    rng = np.random.default_rng(seed)
     s = np.linspace(0, 1, 60)
     tau = 10 * s**3 - 15 * s**4 + 6 * s**5
-    pose, parts, beat_rows = np.zeros(3), [np.zeros((45, 3))], (0, 0)
+    pose, parts, beat_rows = np.zeros(dims), [np.zeros((45, dims))], (0, 0)
     for k, target in enumerate(rng.normal(size=(12, 3))):
+        target = np.r_[target, np.zeros(dims - 3)]
         parts += [pose + (target - pose) * tau[:, None], np.repeat(target[None], 30, axis=0)]
         pose = target
         if k == 5:
-            t = np.arange(int(3 * FPS)) / FPS
+            t = np.arange(int(seconds * FPS)) / FPS
             start = sum(map(len, parts))
             beat_rows = (start, start + len(t))
-            parts += [pose + np.column_stack([0.15 * np.sin(8 * np.pi * t), 0.1 * (1 - np.cos(8 * np.pi * t)), 0 * t]),
-                      np.repeat(pose[None], 30, axis=0)]  # fmt: skip
+            parts += [pose + beat(t), np.repeat(pose[None], 30, axis=0)]
     X = np.vstack(parts)
-    X += rng.normal(scale=2e-3, size=X.shape)
+    return X + rng.normal(scale=2e-3, size=X.shape), beat_rows
+
+
+def test_a_fast_bout_in_a_slow_take_keeps_its_beats():
+    # twelve one-second reaches between pauses, and after the sixth, three seconds of beating at four beats a
+    # second: the whole take's tempo is the reaches' (below 1 Hz), but the beats' windows are filtered above it
+    X, beat_rows = reaches_with_beats(0, 3, 3.0, lambda t: np.column_stack(
+        [0.15 * np.sin(8 * np.pi * t), 0.1 * (1 - np.cos(8 * np.pi * t)), 0 * t]))  # fmt: skip
     assert core.tempo.tempo(X, FPS) < 1.0
     seg = core.segment(X, FPS)
     assert seg.cutoff_hz == pytest.approx(1.5 * 4.0, abs=0.5)
@@ -220,22 +227,8 @@ def test_a_fast_small_rhythm_keeps_its_own_components():
     # reaches never move: the beats hold a sliver of the take's variance, so the fewest components reaching
     # 80 % of it are the reaches' and the beats would be a hold; a rhythm that raises the cutoff keeps 80 % of
     # its own velocity in the components as well
-    rng = np.random.default_rng(1)
-    s = np.linspace(0, 1, 60)
-    tau = 10 * s**3 - 15 * s**4 + 6 * s**5
-    pose, parts, beat_rows = np.zeros(5), [np.zeros((45, 5))], (0, 0)
-    for k, target in enumerate(rng.normal(size=(12, 3))):
-        target = np.r_[target, 0.0, 0.0]
-        parts += [pose + (target - pose) * tau[:, None], np.repeat(target[None], 30, axis=0)]
-        pose = target
-        if k == 5:
-            t = np.arange(int(4 * FPS)) / FPS
-            start = sum(map(len, parts))
-            beat_rows = (start, start + len(t))
-            beats = np.column_stack([0 * t, 0 * t, 0 * t, 0.2 * np.sin(8 * np.pi * t), 0.1 * np.sin(8 * np.pi * t)])
-            parts += [pose + beats, np.repeat(pose[None], 30, axis=0)]
-    X = np.vstack(parts)
-    X += rng.normal(scale=2e-3, size=X.shape)
+    X, beat_rows = reaches_with_beats(1, 5, 4.0, lambda t: np.column_stack(
+        [0 * t, 0 * t, 0 * t, 0.2 * np.sin(8 * np.pi * t), 0.1 * np.sin(8 * np.pi * t)]))  # fmt: skip
     seg = core.segment(X, FPS)
     a, b = beat_rows
     assert ((seg.boundaries > a) & (seg.boundaries < b)).sum() >= 12

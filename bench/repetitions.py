@@ -422,17 +422,28 @@ def window_table(values: tuple[float, ...] = (2.0, 4.0, 8.0, 1e9)) -> str:
     return "\n".join(rows)
 
 
+def _trials(trials: list[tuple[str, ModuleType, dict[str, object]]]) -> Iterator[tuple[str, list[dict[str, float]]]]:
+    """Each trial's name and its scores per regime on the tuning seeds, with its module's constants changed."""
+    takes = tuning_takes()
+    for name, module, change in trials:
+        with constants(module, **change):
+            yield name, [score(METHODS[0], t) for t in takes.values()]
+
+
+def _trials_head() -> list[str]:
+    takes = tuning_takes()
+    return ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
+
+
 def anchored_table() -> str:
     """How the rule for repetitions of varying content was chosen: phase-free F1 (and counts exact) per regime
     on the tuning seeds, without it, as shipped, and with one constant changed at a time."""
-    takes = tuning_takes()
-    trials = [("without it", {"MIN_VARYING": 10**9}), ("shipped", {}), ("steady within 1.5x", {"STEADY": 1.5}),
-              ("sharing half the kinds", {"SHARED_KINDS": 0.5}),
-              ("taken only when it covers 1.5x as much as an exact repeat", {"ANCHORED_OVER": 1.5})]  # fmt: skip
-    rows = ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
-    for name, change in trials:
-        with constants(core.repetitions, **change):
-            got = [score(METHODS[0], t) for t in takes.values()]
+    r = core.repetitions
+    trials = [("without it", r, {"MIN_VARYING": 10**9}), ("shipped", r, {}), ("steady within 1.5x", r, {"STEADY": 1.5}),
+              ("sharing half the kinds", r, {"SHARED_KINDS": 0.5}),
+              ("taken only when it covers 1.5x as much as an exact repeat", r, {"ANCHORED_OVER": 1.5})]  # fmt: skip
+    rows = _trials_head()
+    for name, got in _trials(trials):
         rows.append(f"| {name} | " + " | ".join(f"{g['free']:.3f} ({g['exact']:.2f})" for g in got)
                     + f" | {min(g['free'] for g in got):.3f} |")  # fmt: skip
     return "\n".join(rows)
@@ -441,17 +452,15 @@ def anchored_table() -> str:
 def fast_table() -> str:
     """How a fast rhythm's two rules were chosen: phase-free F1 per regime on the tuning seeds as shipped, with
     its own components not kept in the PCA (``core.pca.FAST_SHARE``), and with one constant changed."""
-    takes = tuning_takes()
     trials = [("shipped", core.tempo, {}),
               ("its components not kept", core.pca, {"FAST_SHARE": float("inf")}),
               ("components carrying a tenth of its velocity kept too", core.pca, {"FAST_SHARE": 0.1}),
               ("cutoffs cross-faded over 0.25 s", core.tempo, {"RAMP_S": 0.25}),
               ("cutoffs cross-faded over 2 s", core.tempo, {"RAMP_S": 2.0})]  # fmt: skip
-    rows = ["| rule | " + " | ".join(takes) + " | worst |", "|---|" + "---:|" * (len(takes) + 1)]
-    for name, module, change in trials:
-        with constants(module, **change):
-            got = [score(METHODS[0], t)["free"] for t in takes.values()]
-        rows.append(f"| {name} | " + " | ".join(f"{g:.3f}" for g in got) + f" | {min(got):.3f} |")
+    rows = _trials_head()
+    for name, got in _trials(trials):
+        free = [g["free"] for g in got]
+        rows.append(f"| {name} | " + " | ".join(f"{g:.3f}" for g in free) + f" | {min(free):.3f} |")
     return "\n".join(rows)
 
 

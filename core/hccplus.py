@@ -137,6 +137,26 @@ def _ends(s: np.ndarray, a: int, b: int, before: int, after: int, edge: float) -
     return end, start
 
 
+def rests(s: np.ndarray, fps: float, *, rest: float = REST, edge: float = EDGE, gap: float = GAP_S
+          ) -> tuple[np.ndarray, list[tuple[int, int, int, int]]]:  # fmt: skip
+    """Which rows of the speed ``s`` (per row, :func:`core.baselines.speed`) rest, and every rest as
+    ``(first row, last row, where the movement before it ends, where the one after it starts)``.  ``rest`` 0
+    switches rests off, their floor with them."""
+    n = len(s)
+    moving = float(np.percentile(s, MOVING_PERCENTILE)) if n else 0.0
+    if moving <= 0:
+        return np.ones(n, dtype=bool), []
+    resting_below = max(rest * moving, REST_FLOOR / fps) if rest > 0 else 0.0
+    resting = _close(s < resting_below, max(1, round(gap * fps)))
+    spans = runs(resting)
+    out = []
+    for i, (a, b) in enumerate(spans):
+        before = spans[i - 1][1] + 1 if i else 0
+        after = spans[i + 1][0] if i + 1 < len(spans) else n
+        out.append((a, b, *_ends(s, a, b, before, after, edge)))
+    return resting, out
+
+
 def cues(
     Z: np.ndarray, fps: float, *, rest: float = REST, edge: float = EDGE, pause: float = PAUSE_S,
     gap: float = GAP_S, dip: float = DIP, stop: float = STOP, stops_per_slowing: float = STOPS_PER_SLOWING,
@@ -145,21 +165,14 @@ def cues(
     s = speed(Z)
     n = len(s)
     none = np.empty(0, dtype=np.int64)
-    moving = float(np.percentile(s, MOVING_PERCENTILE))
-    if moving <= 0:
+    if float(np.percentile(s, MOVING_PERCENTILE)) <= 0:
         return Cues(none, none, none, none, np.ones(n, dtype=bool))
     short = max(1, round(gap * fps))
-    # the speed is per row; ``rest`` 0 switches rests off, their floor with them
-    resting_below = max(rest * moving, REST_FLOOR / fps) if rest > 0 else 0.0
-    resting = _close(s < resting_below, short)
+    resting, spans = rests(s, fps, rest=rest, edge=edge, gap=gap)
     cut: dict[int, int] = {}  # row -> the length of its rest
     brief = []
     stopped = 0  # rests between two movements
-    spans = runs(resting)
-    for i, (a, b) in enumerate(spans):
-        before = spans[i - 1][1] + 1 if i else 0
-        after = spans[i + 1][0] if i + 1 < len(spans) else n
-        end, start = _ends(s, a, b, before, after, edge)
+    for a, b, end, start in spans:
         long = start - end >= pause * fps
         length = b - a + 1
         if a == 0 or b == n - 1:  # the take's own resting start or end

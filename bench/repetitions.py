@@ -304,9 +304,9 @@ def cuts(method: str, X: np.ndarray, fps: float) -> tuple[np.ndarray, core.Segme
 
 
 def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
-    """Pooled F1 (strict and phase-free, at the quarter-repetition tolerance; phase-free at 1/3 s) and the
-    share of bouts counted exactly."""
-    hits = {"strict": [0, 0, 0], "free": [0, 0, 0], "third": [0, 0, 0], "chance": [0, 0, 0]}
+    """Pooled F1 (strict and phase-free, at the quarter-repetition tolerance; phase-free and strict at 1/3 s)
+    and the share of bouts counted exactly."""
+    hits = {"strict": [0, 0, 0], "free": [0, 0, 0], "third": [0, 0, 0], "third strict": [0, 0, 0], "chance": [0, 0, 0]}
     exact: list[bool] = []
     rng = np.random.default_rng(0)
     for take in takes:
@@ -319,7 +319,8 @@ def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
             hits["chance"][1] += m.predicted / CHANCE_DRAWS
             hits["chance"][2] += m.reference / CHANCE_DRAWS
         for key, pred, t in (("strict", found, tol), ("free", phase_free(found, take, tol), tol),
-                             ("third", phase_free(found, take, take.fps / 3), take.fps / 3)):  # fmt: skip
+                             ("third", phase_free(found, take, take.fps / 3), take.fps / 3),
+                             ("third strict", found, take.fps / 3)):  # fmt: skip
             m = evaluate.match(pred, take.truth, t)
             hits[key][0] += m.matched
             hits[key][1] += m.predicted

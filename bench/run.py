@@ -10,6 +10,8 @@ Writes bench/results.md, bench/f1.png and bench/time.png, and prints the tables.
 - Semi-synthetic takes with known boundaries (bench/synthetic.py), eleven
   regimes, evaluation seeds 0-4; every method's free parameter (and HCC+'s)
   was chosen on the separate tuning seeds 100-103.
+- How the two people mark a pause (bench/pauses.py), and repeated work
+  built another way (bench/periodic.py), never used to choose a constant.
 - Real CMU takes without labels: boundaries per second and stability (the
   same take at 120 fps and resampled to 60 fps, and with small noise added).
 - Speed: every method on the same 6250 CMU frames, and HCC from 10^3 to 10^6 rows.
@@ -24,6 +26,8 @@ from pathlib import Path
 
 import labels
 import numpy as np
+import pauses
+import periodic
 import repetitions
 import ruptures
 import speed
@@ -320,7 +324,9 @@ def main() -> None:
     regimes = regime_table(evaluation)
     ablation = ablation_table(evaluation)
     tuning_text = tune_hccplus.report()
+    marking = pauses.tables()
     repeated = repetitions.synthetic_table()
+    built_apart = periodic.table()
     walks = repetitions.gait_table()
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
@@ -391,6 +397,18 @@ seeds, the one whose worse person scores best wins. Leave one person out: chosen
 on the other:
 
 {tuning_text}
+## How the two people mark a pause
+
+`bench/pauses.py`: every rest of 0.3 s or more between two movements of the pick-and-place recordings
+(as HCC+ reads it: from where one movement ends to where the next starts), and whether the person's
+labels mark it at both ends or once (rests they do not mark are left out); then, for each thing a rule
+could read off the motion, the threshold that best tells the two apart on one person's rests, scored on
+the other's, beside a rule that always gives the other person's more common answer; and HCC+'s F1 at
+1/6 s per person for each pause length (`core.hccplus.PAUSE_S`: movements that far apart are cut at both
+ends).
+
+{marking}
+
 ## Repetitions, kinds and loops
 
 `bench/repetitions.py`. **Semi-synthetic repeated work** (`repetitions.generate`), evaluation seeds
@@ -434,6 +452,15 @@ was chosen: phase-free F1 (counts exact) per regime on the tuning seeds, without
 with one constant changed at a time:
 
 {anchored}
+
+**Repeated work built another way** (`bench/periodic.py`, seeds {seeds(periodic.SEEDS)}; written after every
+constant was chosen and never used to choose one): each cycle one periodic curve through a real pose
+(a swing there and back, an ellipse, a figure of eight, a random sum of harmonics, a stroke that rests
+at its start for a quarter of each cycle), repeated 3-30 times with the period drifting by ±20 % and
+the size by ±10 % a cycle, bouts between holds and moves to new poses. Scored as above; "at 1/3 s
+strict" is strict F1 at 1/3 s.
+
+{built_apart}
 
 **Gait cycles of real walks** (the walks in `tests/data`): the truth is where the left foot comes down
 (forward kinematics of the BVH, `dev/kinematics.py`; the method never sees positions), inside the

@@ -1,0 +1,159 @@
+"""How the two labelled people mark a pause, and whether anything in the motion says which way they will.
+
+    .venvs/dev/bin/python bench/pauses.py        # prints the tables (part of make bench)
+
+HCC+ cuts a rest between two movements at both ends when the movements end
+and start ``core.hccplus.PAUSE_S`` or more apart, and once in its middle
+when they are closer.  For every rest of 0.3 s or more between two
+movements of the pick-and-place recordings (bench/labels.py, rotation-like
+features, the rest as HCC+ reads it), this counts how the person's labels
+mark it: at both ends, or once (rests the labels do not mark at all are
+left out).  Then, for each thing a rule could read off the motion, the
+threshold that best tells the two apart on one person's rests, scored on
+the other person's, beside the share a rule that always says the other
+person's more common answer gets.
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import labels
+import numpy as np
+
+from mocapseg import core
+from mocapseg.core import hccplus
+from mocapseg.core.baselines import speed
+from mocapseg.core.settings import DEFAULT_MERGE_ANGLE, threshold
+
+SHORTEST_S = 0.3
+BINS = (0.3, 0.45, 0.6, 0.8, np.inf)  #: seconds between the movements' end and start
+PAUSES = (0.35, 0.45, 0.55, 0.65, 0.75, 1.0)  #: ``PAUSE_S`` values to score
+#: what a rule could read off each rest: name -> description
+MEASURES = {
+    "length": "seconds from the movement's end to the next one's start",
+    "relative length": "that over the median of the take's rests of 0.3 s or more",
+    "slowest": "its slowest speed, over the take's typical moving speed",
+    "median speed": "its median speed, over the take's typical moving speed",
+    "still": "seconds of it under 3 % of the typical moving speed",
+    "neighbours' peak": "the slower neighbouring movement's peak speed, over the typical moving speed",
+}
+
+
+@dataclass(frozen=True)
+class Pause:
+    person: str
+    both: bool  #: the labels mark both ends (else once)
+    measures: dict[str, float]
+
+
+def pauses(recordings: list[labels.Recording], trajectories: list[np.ndarray]) -> list[Pause]:
+    """Every rest of :data:`SHORTEST_S` or more between two movements that the labels mark (``trajectories``:
+    each recording's reduced trajectory, as HCC+ reads it)."""
+    tol = labels.TOLERANCES[0]
+    out = []
+    for rec, Z in zip(recordings, trajectories, strict=True):
+        s = speed(Z)
+        moving = float(np.percentile(s, hccplus.MOVING_PERCENTILE))
+        _, spans = hccplus.rests(s, labels.FPS)
+        ref = rec.reference(tol)
+        found = []
+        for i, (a, b, end, start) in enumerate(spans):
+            if a == 0 or b == len(s) - 1 or (start - end) < SHORTEST_S * labels.FPS:
+                continue
+            marked = int(((ref >= end - tol) & (ref <= start + tol)).sum())
+            if marked:
+                before = spans[i - 1][1] + 1 if i else 0
+                after = spans[i + 1][0] if i + 1 < len(spans) else len(s)
+                rest = s[a : b + 1]
+                found.append((marked >= 2, {
+                    "length": (start - end) / labels.FPS,
+                    "slowest": float(rest.min()) / moving,
+                    "median speed": float(np.median(rest)) / moving,
+                    "still": float((rest < 0.03 * moving).sum()) / labels.FPS,
+                    "neighbours' peak": min(float(s[before:a].max()), float(s[b + 1 : after].max())) / moving,
+                }))  # fmt: skip
+        median = float(np.median([m["length"] for _, m in found])) if found else 1.0
+        for both, m in found:
+            m["relative length"] = m["length"] / median
+            out.append(Pause(labels.person(rec.name), both, m))
+    return out
+
+
+def _rule(values: np.ndarray, both: np.ndarray) -> tuple[float, float]:
+    """The threshold and sign (``sign * value >= sign * threshold`` says both ends) most often right."""
+    best = (-1.0, 0.0, 1.0)
+    for t in np.unique(values):
+        for sign in (1.0, -1.0):
+            right = float(np.mean((sign * values >= sign * t) == both))
+            if right > best[0]:
+                best = (right, float(t), sign)
+    return best[1], best[2]
+
+
+def marking_table(found: list[Pause]) -> str:
+    people = sorted({p.person for p in found})
+    head = ["rest (s)", *[f"{p}: rests, marked at both ends" for p in people]]
+    rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * len(people)]
+    for lo, hi in itertools.pairwise(BINS):
+        cells = []
+        for person in people:
+            got = [p.both for p in found if p.person == person and lo <= p.measures["length"] < hi]
+            cells.append(f"{len(got)}, {np.mean(got):.0%}" if got else "0")
+        rows.append(f"| {lo:g}-{hi:g} | " + " | ".join(cells) + " |")
+    return "\n".join(rows).replace("-inf |", " or more |")
+
+
+def transfer_table(found: list[Pause]) -> str:
+    people = sorted({p.person for p in found})
+    head = ["what the rule reads", *[f"learnt on {a}, right on {b}" for a in people for b in people if a != b]]
+    rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
+
+    def of(person: str, name: str) -> tuple[np.ndarray, np.ndarray]:
+        mine = [p for p in found if p.person == person]
+        return np.array([p.measures[name] for p in mine]), np.array([p.both for p in mine])
+
+    for name, text in MEASURES.items():
+        cells = []
+        for a in people:
+            for b in people:
+                if a != b:
+                    t, sign = _rule(*of(a, name))
+                    x, y = of(b, name)
+                    cells.append(f"{np.mean((sign * x >= sign * t) == y):.2f}")
+        rows.append(f"| {name}: {text} | " + " | ".join(cells) + " |")
+    cells = []
+    for a in people:
+        for b in people:
+            if a != b:
+                y = of(b, "length")[1]
+                cells.append(f"{max(y.mean(), 1 - y.mean()):.2f}")
+    rows.append("| always the other person's more common answer | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def pause_table(recordings: list[labels.Recording], trajectories: list[np.ndarray]) -> str:
+    """HCC+'s F1 at 1/6 s per person for each pause length (``pause``, :data:`core.hccplus.PAUSE_S`), cut as
+    bench/tune_hccplus.py cuts: the levels above the default granularity's."""
+    people = labels.people(recordings)
+    at = threshold(DEFAULT_MERGE_ANGLE["hcc+"])
+    rows = ["| pause (s) | " + " | ".join(people) + " |", "|---:|" + "---:|" * len(people)]
+    for value in PAUSES:
+        cuts = [np.flatnonzero(hccplus.levels(Z, labels.FPS, pause=value) > at) for Z in trajectories]
+        f1 = [labels.pooled([cuts[i] for i in idx], [recordings[i] for i in idx], labels.TOLERANCES[0])[2]
+              for idx in people.values()]  # fmt: skip
+        mark = " (shipped)" if value == hccplus.PAUSE_S else ""
+        rows.append(f"| {value:g}{mark} | " + " | ".join(f"{x:.3f}" for x in f1) + " |")
+    return "\n".join(rows)
+
+
+def tables() -> str:
+    recordings = labels.load()
+    trajectories = [core.segment(labels.rotation_features(r.markers), labels.FPS).trajectory for r in recordings]
+    found = pauses(recordings, trajectories)
+    return "\n\n".join([marking_table(found), transfer_table(found), pause_table(recordings, trajectories)])
+
+
+if __name__ == "__main__":
+    print(tables())

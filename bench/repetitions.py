@@ -1,8 +1,8 @@
-"""The repetition level against repeated work with a known truth, walks' gait cycles, and kinds against people.
+"""The repetition level against repeated work with a known truth, a real task, walks' gait cycles; kinds against people.
 
     .venvs/dev/bin/python bench/repetitions.py        # prints the tables (part of make bench)
 
-Three benchmarks:
+Four benchmarks:
 
 - **Semi-synthetic repeated work** (:func:`generate`): real poses of every
   skeleton in ``tests/data`` (quaternion features), joined into cycles of
@@ -22,6 +22,8 @@ Three benchmarks:
   constant offset of up to half a repetition (which point of a cycle starts
   it is a convention).  "Count exact": the share of bouts whose number of
   repetitions is found exactly.
+- **A real task repeated** (:func:`task_table`): one person's pick-and-place
+  recordings end to end, each a repetition of the task.
 - **Gait cycles of real walks** (:func:`gait`): the truth is where the same
   foot comes down (forward kinematics of the BVH, the foot's height minima
   while it is slow), which the method never sees.
@@ -522,6 +524,48 @@ def gait_table() -> str:
     return "\n".join(rows)
 
 
+#: frames of the minimum-jerk move that joins one recording's last pose to the next one's first
+BRIDGE = 30
+
+
+def task_take(recordings: list) -> RepeatedTake:
+    """One person's pick-and-place recordings end to end, each joined to the next by a :data:`BRIDGE`-frame
+    move from its last pose to the next one's first: a real task repeated, each repetition starting where
+    its first labelled movement starts (the recordings are cut to their labels)."""
+    pieces: list[np.ndarray] = []
+    starts: list[int] = []
+    t = 0
+    for rec in recordings:
+        X = labels.rotation_features(rec.markers)
+        if pieces:
+            a, b = pieces[-1][-1], X[0]
+            pieces.append(a + synthetic.min_jerk(np.arange(1, BRIDGE + 1) / BRIDGE)[:, None] * (b - a))
+            t += BRIDGE
+        starts.append(t)
+        pieces.append(X)
+        t += len(X)
+    ends = [*starts, t - 1]
+    bout = Bout(0.0, float(t - 1), len(recordings), float(np.median(np.diff(ends))))
+    return RepeatedTake(np.concatenate(pieces), labels.FPS, np.array(starts[1:], dtype=np.int64), (bout,), "")
+
+
+def task_table() -> str:
+    """Per person: the pick-and-place task repeated (:func:`task_take`), the repetitions found, F1 of their
+    starts at 1/3 s (strict, phase-free), chance, and the best other method."""
+    recordings = labels.load()
+    rows = ["| person | repetitions (recordings) | repetitions found | strict F1 | phase-free F1 | chance | "
+            "best other (phase-free) |", "|---|---:|---:|---:|---:|---:|---|"]  # fmt: skip
+    for person, idx in labels.people(recordings).items():
+        take = task_take([recordings[i] for i in idx])
+        seg = core.segment(take.features, take.fps, level="repetition")
+        ours = score(METHODS[0], [take])
+        others = {m: score(m, [take])["free"] for m in METHODS[1:]}
+        best = max(others, key=others.get)
+        rows.append(f"| {person} | {len(idx)} | {int((seg.repetitions > 0).sum())} | {ours['third strict']:.3f} | "
+                    f"{ours['third']:.3f} | {ours['chance']:.3f} | {best} {others[best]:.3f} |")  # fmt: skip
+    return "\n".join(rows)
+
+
 # --- kinds against people --------------------------------------------------------------------------
 
 
@@ -608,6 +652,7 @@ def kinds_table() -> str:
 
 if __name__ == "__main__":
     print(gait_table())
+    print(task_table())
     print(kinds_table())
     print(synthetic_table())
     print(phase_table())

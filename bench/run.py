@@ -328,6 +328,7 @@ def main() -> None:
     repeated = repetitions.synthetic_table()
     built_apart = periodic.table()
     walks = repetitions.gait_table()
+    task = repetitions.task_table()
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
     phases = repetitions.phase_table()
@@ -467,6 +468,13 @@ strict" is strict F1 at 1/3 s.
 walking part; phase-free F1 at a quarter of the median cycle.
 
 {walks}
+
+**A real task repeated**: one person's pick-and-place recordings end to end (each joined to the next by a
+{repetitions.BRIDGE}-frame move from its last pose to the next one's first), so each recording is one
+repetition of a task of six labelled movements and the pauses between them, 8-11 s long; the truth is
+where each recording's first labelled movement starts. F1 at 1/3 s; chance strict.
+
+{task}
 
 **Kinds against people**: the adjusted Rand index between `core.group`'s kinds of the labelled
 segments and the labels' names, pooled over each person's takes and over both, beside k-means on each

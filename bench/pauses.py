@@ -59,9 +59,11 @@ def pauses(recordings: list[labels.Recording], trajectories: list[np.ndarray]) -
         _, spans = hccplus.rests(s, labels.FPS)
         ref = rec.reference(tol)
         found = []
+        lengths = []
         for i, (a, b, end, start) in enumerate(spans):
             if a == 0 or b == len(s) - 1 or (start - end) < SHORTEST_S * labels.FPS:
                 continue
+            lengths.append((start - end) / labels.FPS)
             marked = int(((ref >= end - tol) & (ref <= start + tol)).sum())
             if marked:
                 before = spans[i - 1][1] + 1 if i else 0
@@ -74,7 +76,7 @@ def pauses(recordings: list[labels.Recording], trajectories: list[np.ndarray]) -
                     "still": float((rest < 0.03 * moving).sum()) / labels.FPS,
                     "neighbours' peak": min(float(s[before:a].max()), float(s[b + 1 : after].max())) / moving,
                 }))  # fmt: skip
-        median = float(np.median([m["length"] for _, m in found])) if found else 1.0
+        median = float(np.median(lengths)) if lengths else 1.0
         for both, m in found:
             m["relative length"] = m["length"] / median
             out.append(Pause(labels.person(rec.name), both, m))

@@ -170,6 +170,21 @@ def test_a_small_movement_ends_where_it_slows_to_a_tenth_of_its_own_peak() -> No
     assert len(stops) > len(truth)
 
 
+def test_each_rest_says_where_the_movements_beside_it_end_and_start() -> None:
+    Z, _ = min_jerk_path([(0, 0), (1, 0), (1, 0.5)], hold=30, noise=1e-4)
+    s = speed(Z)
+    _, spans = hccplus.rests(s, FPS)
+    inner = [span for span in spans if 0 < span[0] and span[1] < len(s) - 1]
+    assert len(inner) == 1
+    a, b, end, start = inner[0]
+    first, second = s[:a], s[b + 1 :]
+    # each is cut at the slow row next to where its stroke moves at a tenth of its own peak or more
+    assert s[end - 1] >= 0.1 * first.max() > s[end]
+    assert s[start + 1] >= 0.1 * second.max() > s[start]
+    # the second, half-size stroke starts inside what the take's threshold calls rest: its own peak says where
+    assert a <= end < start < b
+
+
 def pauses(holds: list[int], seed: int = 0) -> np.ndarray:
     """Strokes turning by 90 degrees with these holds (frames) between them, lightly noisy."""
     points = [(0, 0)]

@@ -76,7 +76,7 @@ def pipeline_table(repeats: int) -> str:
     rows = []
     for representation in ("euler", "quaternion"):
         X, fps = cmu_take(representation)
-        runs = [core.segment(X, fps) for _ in range(repeats)]
+        runs = [core.segment(X, fps, method="hcc") for _ in range(repeats)]  # the paper's HCC, as the naive one
         seg = runs[-1]
         fast = statistics.median(r.timings["total"] for r in runs)
         stages = {k: statistics.median(r.timings[k] for r in runs) for k in ("lowpass", "pca", "hcc")}

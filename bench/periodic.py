@@ -10,14 +10,14 @@ has no movements of its own for HCC+ to find, only the slowings and turns
 its shape gives it:
 
 - *swing*: there and back along one direction (two reversals a cycle);
-- *ellipse*: round a loop at an uneven speed;
+- *ellipse*: round a circle at an even speed (stirring);
 - *eight*: a figure of eight (four turns a cycle, leaving its start at speed);
 - *harmonic*: a random sum of two or three harmonics;
 - *dwell*: a stroke out and back that rests at its start for a quarter of each cycle (hammering).
 
 A bout repeats one curve 3-30 times, its period drifting by up to +-20 %
 and its size by +-10 % a cycle; bouts are separated by holds of 0.3-1.5 s,
-and three bouts in ten by a move to a new pose (0.5-1.2 s) between holds.
+and three times in ten by a move to a new pose (0.5-1.2 s) and a hold.
 The truth: where each cycle starts (the pose the bout starts from) and
 where the last one ends, and both ends of every move.  Scored as
 bench/repetitions.py scores: one-to-one F1 at a quarter of the take's

@@ -10,7 +10,7 @@ has no movements of its own for HCC+ to find, only the slowings and turns
 its shape gives it:
 
 - *swing*: there and back along one direction (two reversals a cycle);
-- *ellipse*: round a circle at an even speed (stirring);
+- *circle*: round a circle at an even speed (stirring);
 - *eight*: a figure of eight (four turns a cycle, leaving its start at speed);
 - *harmonic*: a random sum of two or three harmonics;
 - *dwell*: a stroke out and back that rests at its start for a quarter of each cycle (hammering).
@@ -35,7 +35,7 @@ import repetitions
 import synthetic
 
 SEEDS = tuple(range(1000, 1006))
-SHAPES = ("swing", "ellipse", "eight", "harmonic", "dwell")
+SHAPES = ("swing", "circle", "eight", "harmonic", "dwell")
 HOLD = (0.3, 1.5)  #: seconds
 
 
@@ -73,7 +73,7 @@ def curve(rng: np.random.Generator, shape: str, u: np.ndarray, w: np.ndarray) ->
 
     if shape == "swing":
         return lambda f: plane((1 - np.cos(turn(f))) / 2, 0 * f)
-    if shape == "ellipse":
+    if shape == "circle":
         return lambda f: plane((1 - np.cos(turn(f))) / 2, 0.5 * np.sin(turn(f)))
     if shape == "eight":
         return lambda f: plane((1 - np.cos(turn(f))) / 2, 0.4 * np.sin(turn(f, 2)))

@@ -239,7 +239,12 @@ def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> Repe
 def tolerance(take: RepeatedTake) -> float:
     """A quarter of the take's median repetition, at least 0.1 s and at most 1/3 s, in frames."""
     period = float(np.median([b.period for b in take.bouts])) if take.bouts else take.fps
-    return float(np.clip(period / 4, 0.1 * take.fps, take.fps / 3))
+    return quarter(period, take.fps)
+
+
+def quarter(period: float, fps: float) -> float:
+    """A quarter of ``period`` (frames), at least 0.1 s and at most 1/3 s."""
+    return float(np.clip(period / 4, 0.1 * fps, fps / 3))
 
 
 def phase_free(found: np.ndarray, take: RepeatedTake, tol: float) -> np.ndarray:
@@ -510,13 +515,16 @@ def gait_table() -> str:
     for name in WALKS:
         X, fps, truth = gait(name)
         period = float(np.median(np.diff(truth)))
-        take = RepeatedTake(X, fps, truth, (Bout(float(truth[0]), float(truth[-1]), len(truth) - 1, period),), "")
-        tol = tolerance(take)
+        tol = quarter(period, fps)
+        lo, hi = truth[0] - period / 2, truth[-1] + period / 2  # the walking part, where cuts are scored
+        # the truth holds only cycle starts, not where the walk ends: every cut scored moves with the one offset
+        # (phase_free leaves a bout's first and last tolerance alone, as a synthetic bout's ends are fixed)
+        take = RepeatedTake(X, fps, truth, (Bout(lo - tol, hi + tol, len(truth) - 1, period),), "")
         cells = []
         found_reps = 0
         for method in METHODS:
             found, seg = cuts(method, X, fps)
-            inside = found[(found > truth[0] - period / 2) & (found < truth[-1] + period / 2)]
+            inside = found[(found > lo) & (found < hi)]
             cells.append(f"{evaluate.match(phase_free(inside, take, tol), truth, tol).f1:.3f}")
             if method == METHODS[0]:
                 found_reps = int((seg.repetitions > 0).sum())

@@ -25,7 +25,6 @@ import numpy as np
 from mocapseg import core
 from mocapseg.core import hccplus
 from mocapseg.core.baselines import speed
-from mocapseg.core.settings import DEFAULT_MERGE_ANGLE, threshold
 
 SHORTEST_S = 0.3
 BINS = (0.3, 0.45, 0.6, 0.8, np.inf)  #: seconds between the movements' end and start
@@ -108,9 +107,9 @@ def marking_table(found: list[Pause]) -> str:
 
 
 def transfer_table(found: list[Pause]) -> str:
-    people = sorted({p.person for p in found})
-    head = ["what the rule reads", *[f"learnt on {a}, right on {b}" for a in people for b in people if a != b]]
-    rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
+    pairs = list(itertools.permutations(sorted({p.person for p in found}), 2))  # (learnt on, scored on)
+    head = ["what the rule reads", *[f"learnt on {a}, right on {b}" for a, b in pairs]]
+    rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * len(pairs)]
 
     def of(person: str, name: str) -> tuple[np.ndarray, np.ndarray]:
         mine = [p for p in found if p.person == person]
@@ -118,31 +117,24 @@ def transfer_table(found: list[Pause]) -> str:
 
     for name, text in MEASURES.items():
         cells = []
-        for a in people:
-            for b in people:
-                if a != b:
-                    t, sign = _rule(*of(a, name))
-                    x, y = of(b, name)
-                    cells.append(f"{np.mean((sign * x >= sign * t) == y):.2f}")
+        for a, b in pairs:
+            t, sign = _rule(*of(a, name))
+            x, y = of(b, name)
+            cells.append(f"{np.mean((sign * x >= sign * t) == y):.2f}")
         rows.append(f"| {name}: {text} | " + " | ".join(cells) + " |")
-    cells = []
-    for a in people:
-        for b in people:
-            if a != b:
-                y = of(b, "length")[1]
-                cells.append(f"{max(y.mean(), 1 - y.mean()):.2f}")
-    rows.append("| always the other person's more common answer | " + " | ".join(cells) + " |")
+    base = [of(b, "length")[1].mean() for _, b in pairs]
+    rows.append("| always the other person's more common answer | "
+                + " | ".join(f"{max(y, 1 - y):.2f}" for y in base) + " |")  # fmt: skip
     return "\n".join(rows)
 
 
 def pause_table(recordings: list[labels.Recording], trajectories: list[np.ndarray]) -> str:
-    """HCC+'s F1 at 1/6 s per person for each pause length (``pause``, :data:`core.hccplus.PAUSE_S`), cut as
-    bench/tune_hccplus.py cuts: the levels above the default granularity's."""
+    """HCC+'s F1 at 1/6 s per person for each pause length (``pause``, :data:`core.hccplus.PAUSE_S`), at the
+    default granularity."""
     people = labels.people(recordings)
-    at = threshold(DEFAULT_MERGE_ANGLE["hcc+"])
     rows = ["| pause (s) | " + " | ".join(people) + " |", "|---:|" + "---:|" * len(people)]
     for value in PAUSES:
-        cuts = [np.flatnonzero(hccplus.levels(Z, labels.FPS, pause=value) > at) for Z in trajectories]
+        cuts = [hccplus.boundaries(Z, labels.FPS, pause=value) for Z in trajectories]
         f1 = [labels.pooled([cuts[i] for i in idx], [recordings[i] for i in idx], labels.TOLERANCES[0])[2]
               for idx in people.values()]  # fmt: skip
         mark = " (shipped)" if value == hccplus.PAUSE_S else ""

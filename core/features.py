@@ -1,11 +1,17 @@
 """Joint rotations -> continuous feature rows (step 1 of the paper).
 
 The paper segments on joint rotations, one row per frame.  Raw Euler angles
-are not continuous: CMU files wrap at +-180 degrees and some joints flip by
-nearly 180 degrees between frames, which per-channel unwrapping cannot undo.
-Unit quaternions with sign continuity are continuous through both, so
+are not continuous: CMU files wrap at +-180 degrees, and near gimbal lock
+some channels jump to another triple that per-channel unwrapping cannot
+undo.  Unit quaternions with sign continuity are continuous through both, so
 ``"quaternion"`` is the default representation; ``"euler"`` keeps the
 paper's raw angles (unwrapped per channel) for comparison.
+
+Some recordings also turn a bone by half a turn in one frame, and back a few
+frames later (CMU 131_01's right thumb, four times): the rotation itself
+jumps, and read as motion each flip is the take's largest movement, so the
+principal components follow a thumb.  The quaternion features undo every
+step larger than :data:`FLIP_DEGREES` (:func:`without_flips`).
 
 Rotation modes use Blender's names: ``"XYZ"`` means X is applied first, then
 Y, then Z (extrinsic axes), which is scipy's lowercase ``"xyz"``.
@@ -40,6 +46,31 @@ def continuous_quaternions(q: np.ndarray) -> np.ndarray:
     flips = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
     parity = np.concatenate(([0], np.cumsum(flips) % 2))
     return q * np.where(parity == 1, -1.0, 1.0)[:, None]
+
+
+#: a bone turning further than this in one frame is a glitch of the recording, not motion: a pitcher's shoulder,
+#: about the fastest human joint (some 7,000 degrees a second), turns 117 degrees a frame at 60 fps
+FLIP_DEGREES = 150.0
+
+
+def without_flips(q: np.ndarray, limit_degrees: float = FLIP_DEGREES) -> np.ndarray:
+    """Sign-continuous (w, x, y, z) rows with every step of more than ``limit_degrees`` undone.
+
+    From such a step on, the bone is turned back (in its parent's frame) so that it continues the step
+    before it; when it flips back, the turn cancels.  Rows without such a step are returned as they are."""
+    turned = np.abs(np.einsum("ij,ij->i", q[1:], q[:-1])) < np.cos(np.radians(limit_degrees) / 2)
+    glitches = np.flatnonzero(turned)
+    if len(glitches) == 0:
+        return q
+    rows = Rotation.from_quat(q[:, [1, 2, 3, 0]])
+    out = rows.as_quat()
+    ends = [*glitches[1:].tolist(), len(q) - 1]
+    for t, end in zip(glitches.tolist(), ends, strict=True):
+        now = Rotation.from_quat(out[t])
+        step = now * Rotation.from_quat(out[t - 1]).inv() if t > 0 else Rotation.identity()
+        back = step * now * rows[t + 1].inv()
+        out[t + 1 : end + 1] = (back * rows[t + 1 : end + 1]).as_quat()
+    return continuous_quaternions(out[:, [3, 0, 1, 2]])
 
 
 def _check_mode(mode: str, values: np.ndarray) -> None:
@@ -95,7 +126,7 @@ def _euler_quaternions(angles: np.ndarray, order: str) -> np.ndarray:
 def bone_features(values: np.ndarray, mode: str, representation: str = "quaternion") -> np.ndarray:
     """One bone's rotation channels -> continuous feature columns.
 
-    ``"quaternion"``: four columns (w, x, y, z) with sign continuity.
+    ``"quaternion"``: four columns (w, x, y, z) with sign continuity, without flips (:func:`without_flips`).
     ``"euler"``: the three Euler angles, unwrapped per channel; Euler input
     keeps its own angles, other modes are converted to XYZ Euler first.
     """
@@ -103,11 +134,12 @@ def bone_features(values: np.ndarray, mode: str, representation: str = "quaterni
     _check_mode(mode, values)
     if representation == "quaternion":
         if mode == "QUATERNION":
-            return continuous_quaternions(values)
-        if mode in EULER_ORDERS:
-            return continuous_quaternions(_euler_quaternions(values, mode))
-        xyzw = to_rotation(values, mode).as_quat()
-        return continuous_quaternions(xyzw[:, [3, 0, 1, 2]])
+            wxyz = values
+        elif mode in EULER_ORDERS:
+            wxyz = _euler_quaternions(values, mode)
+        else:
+            wxyz = to_rotation(values, mode).as_quat()[:, [3, 0, 1, 2]]
+        return without_flips(continuous_quaternions(wxyz))
     if representation == "euler":
         angles = values if mode in EULER_ORDERS else to_rotation(values, mode).as_euler("xyz")
         return np.unwrap(angles, axis=0)
@@ -115,10 +147,13 @@ def bone_features(values: np.ndarray, mode: str, representation: str = "quaterni
 
 
 def euler_to_quaternion(angles: np.ndarray, order: str) -> np.ndarray:
-    """Euler angles (frames x 3, radians, Blender order name) -> continuous (w, x, y, z)."""
+    """Euler angles (frames x 3, radians, Blender order name) -> sign-continuous (w, x, y, z): the same
+    rotations, flips and all."""
     if order not in EULER_ORDERS:
         raise ValueError(f"unknown Euler order {order!r}; expected one of {', '.join(EULER_ORDERS)}")
-    return bone_features(angles, order, "quaternion")
+    angles = np.asarray(angles, dtype=np.float64)
+    _check_mode(order, angles)
+    return continuous_quaternions(_euler_quaternions(angles, order))
 
 
 def stack(bones: Iterable[tuple[np.ndarray, str]], representation: str = "quaternion") -> np.ndarray:

@@ -121,11 +121,11 @@ def test_min_length_removes_the_weaker_end_of_the_shortest_primitive_first() -> 
 def test_no_primitive_is_shorter_than_min_length_and_at_equals_a_fresh_run(take, method: str) -> None:
     X, fps = take
     seg = segment(X, fps, method=method)
-    short = segment(X, fps, method=method, min_length=0.5)
+    short = segment(X, fps, method=method, min_length=1.0)
     lengths = np.diff([0, *short.boundaries.tolist(), short.frames - 1]) / fps
-    assert lengths.min() >= 0.5 and short.boundaries.size < seg.boundaries.size
+    assert lengths.min() >= 1.0 and short.boundaries.size < seg.boundaries.size
     assert set(short.boundaries.tolist()) <= set(seg.boundaries.tolist())
-    again = seg.at(min_length=0.5)
+    again = seg.at(min_length=1.0)
     np.testing.assert_array_equal(again.boundaries, short.boundaries)
     np.testing.assert_array_equal(again.strengths, short.strengths)
     assert again.settings == short.settings

@@ -51,6 +51,45 @@ def test_real_euler_wraps_vanish_in_quaternions() -> None:
     np.testing.assert_allclose((back.inv() * original).magnitude(), 0, atol=1e-9)
 
 
+def _wxyz(r: Rotation) -> np.ndarray:
+    return r.as_quat()[:, [3, 0, 1, 2]]
+
+
+def _turns(q: np.ndarray) -> np.ndarray:
+    """Degrees each row of (w, x, y, z) turns from the one before."""
+    return np.degrees(2 * np.arccos(np.clip(np.abs(np.einsum("ij,ij->i", q[1:], q[:-1])), 0, 1)))
+
+
+def test_a_bone_flipped_half_a_turn_for_some_frames_reads_as_if_it_never_flipped() -> None:
+    turning = Rotation.from_rotvec(np.outer(np.arange(120) * 0.03, [0.6, 0.0, 0.8]))
+    flipped = turning.as_quat()
+    flip = Rotation.from_euler("x", 180, degrees=True)
+    flipped[40:50] = (flip * turning[40:50]).as_quat()  # the recording turns it over, and back
+    flipped[90:] = (flip * turning[90:]).as_quat()  # and over again, to the end
+    want = features.bone_features(_wxyz(turning), "QUATERNION")
+    got = features.bone_features(flipped[:, [3, 0, 1, 2]], "QUATERNION")
+    assert np.count_nonzero(_turns(flipped[:, [3, 0, 1, 2]]) > 170) == 3
+    np.testing.assert_allclose(got, want, atol=1e-9)  # it kept turning at its own pace
+
+
+def test_fast_turns_below_the_flip_limit_are_motion() -> None:
+    fast = _wxyz(Rotation.from_rotvec(np.outer(np.arange(60), [np.radians(140), 0.0, 0.0])))
+    np.testing.assert_array_equal(features.bone_features(fast, "QUATERNION"), features.continuous_quaternions(fast))
+
+
+def test_real_thumb_flips_are_undone() -> None:
+    """131_01's RThumb turns by about 180 degrees in one frame eight times (four flips and four returns)."""
+    take = bvh.read(DATA / "131_01.bvh")
+    joint = next(j for j in take.joints if j.name == "RThumb")
+    rotation = features.to_rotation(take.rotations(joint), joint.order)
+    steps = np.degrees((rotation[1:] * rotation[:-1].inv()).magnitude())
+    assert np.count_nonzero(steps > features.FLIP_DEGREES) == 8
+    turns = _turns(features.bone_features(take.rotations(joint), joint.order))
+    assert turns.max() < 60  # what is left is the wrist's own fast turn near frame 236
+    # between flips the bone's path is only turned as a whole: every step keeps its size
+    np.testing.assert_allclose(turns[steps < features.FLIP_DEGREES], steps[steps < features.FLIP_DEGREES], atol=1e-6)
+
+
 @pytest.mark.parametrize("path", BVH_FILES, ids=lambda p: p.name)
 def test_quaternion_features_jump_no_more_than_euler(path) -> None:
     bones = bvh.read(path).bones()

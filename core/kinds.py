@@ -10,11 +10,16 @@ chosen by the take itself, small changes of amplitude stay one kind, and a
 small stroke is told from another small stroke as well as a large reach
 from another.
 
-Complete linkage is quadratic, so near-identical paths (repeated work holds
-many) are first gathered into leaders a quarter of the tolerance apart, and
-the linkage runs over the leaders: 10,000 primitives group in 2.5 s on a busy
-2-core machine, 25 MB at the peak (bench/speed.py).  The paths are visited in an order fixed by their values,
-so the kinds do not depend on the order of the takes.
+Complete linkage is quadratic, so above :data:`EXACT_UP_TO` paths, near-identical
+ones (repeated work holds many) are first gathered into leaders a quarter of
+the tolerance apart, and the linkage runs over the leaders: 10,000 primitives
+group in 2.5 s on a busy 2-core machine, 25 MB at the peak (bench/speed.py).
+Up to that many (every take but the longest; a library of a few dozen takes)
+the linkage runs over every path: a leader stands for paths up to a quarter of
+the tolerance from it, and on subject 2's pick-and-place primitives that
+slack alone lowered the ARI against the labels from 0.763 to 0.636.  The paths
+are visited in an order fixed by their values, so the kinds do not depend on
+the order of the takes.
 """
 
 from __future__ import annotations
@@ -31,10 +36,14 @@ from .pca import kept
 POINTS = 8
 #: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
 #: the value whose worse labelled pick-and-place person scores best among those whose worst repeated-work
-#: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``)
+#: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``); 0.3 leads
+#: that regime by 0.038, in the varying regime alone, which on twelve more seeds (106-117) scores 0.753 at 0.3
+#: and 0.757 at 0.35: the six seeds' noise, not a lead
 TOLERANCE = 0.35
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1
+#: complete linkage over every path up to this many (0.1 s for 2,000 on a 2-core machine); over leaders above
+EXACT_UP_TO = 2000
 #: leaders gather paths within this share of the tolerance before the linkage
 LEADER_SHARE = 0.25
 
@@ -108,7 +117,12 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
         return np.zeros(n, dtype=np.int64)
     # a root-mean-square distance over the moments, as a share of the larger path's size
     size = scales(P)
-    leaders, owner = _leaders(P, size, LEADER_SHARE * tolerance)
+    if n > EXACT_UP_TO:
+        leaders, owner = _leaders(P, size, LEADER_SHARE * tolerance)
+    else:  # every path leads, in the order of its values, so that ties break alike whatever the takes' order
+        leaders = _visiting_order(P)
+        owner = np.empty(n, dtype=np.int64)
+        owner[leaders] = np.arange(n)
     if len(leaders) == 1:
         group = np.zeros(1, dtype=np.int64)
     else:

@@ -87,6 +87,18 @@ def test_kinds_do_not_depend_on_tempo_or_on_the_order_of_the_takes():
     np.testing.assert_array_equal(same_pairs(found), same_pairs([shuffled[1], shuffled[2], shuffled[0]]))
 
 
+def test_no_two_primitives_of_one_kind_are_further_apart_than_the_tolerance():
+    # one path shifted along one direction by shares of its size: two pairs 0.08 apart, the pairs 0.34 apart
+    base = np.linspace(0.0, 1.0, kinds.POINTS)[:, None] * np.array([1.0, 0.5, 0.0])
+    u = np.zeros_like(base)
+    u[:, 2] = 1.0
+    u *= kinds.scales(base.reshape(1, -1))[0] / np.linalg.norm(u)
+    P = np.array([(base + shift * u).ravel() for shift in (0.0, 0.34, -0.08, 0.42)])
+    found = kinds.cluster(P, tolerance=0.35)
+    # gathered into leaders, the outer two would share a kind 0.5 apart
+    assert found.tolist() == [found[0], found[1], found[0], found[1]] and found[0] != found[1]
+
+
 def test_group_refuses_takes_of_different_skeletons_with_a_clear_message():
     a, _, _ = cycles(TRIANGLE, 3)
     b = np.hstack([a, a[:, :1]])

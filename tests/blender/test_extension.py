@@ -134,6 +134,24 @@ def test_orders_in_the_files_reach_blender(fresh) -> None:
     assert {pb.rotation_mode for pb in obj.pose.bones} == {"ZYX", "ZXY"}  # the importer keeps each bone's order
 
 
+def test_a_thumb_that_flips_in_the_file_reads_as_turning_on(ext, fresh) -> None:
+    """131_01's RThumb turns by half a turn in one frame and back, four times: Blender keeps that in its keys,
+    and the features the add-on reads from them do not."""
+    obj = import_bvh("131_01.bvh")
+    take = ext.mocapseg_addon.pose_features.read(obj)
+    pb = obj.pose.bones["RThumb"]
+    first, last = (round(f) for f in obj.animation_data.action.frame_range)
+    curves = {(fc.data_path, fc.array_index): fc for fc in fcurves(obj)}
+    keyed = [[curves[('pose.bones["RThumb"].rotation_euler', i)].evaluate(f) for i in range(3)]
+             for f in range(first, last + 1)]  # fmt: skip
+    q = [mathutils.Euler(e, pb.rotation_mode).to_quaternion() for e in keyed]
+    assert sum(a.rotation_difference(b).angle > math.radians(150) for a, b in itertools.pairwise(q)) == 8
+    j = 4 * take.bones.index("RThumb")
+    thumb = take.features[:, j : j + 4]
+    turns = 2 * np.arccos(np.clip(np.abs(np.einsum("ij,ij->i", thumb[1:], thumb[:-1])), 0, 1))
+    assert np.degrees(turns).max() < 60
+
+
 def test_operator_parameters_override_the_panel(ext, fresh) -> None:
     obj = import_bvh("131_01.bvh")
     features, first = reference_features(ext, obj, "euler")

@@ -16,7 +16,8 @@ its shape gives it:
 - *dwell*: a stroke out and back that rests at its start for a quarter of each cycle (hammering).
 
 A bout repeats one curve 3-30 times, its period drifting by up to +-20 %
-and its size by +-10 % a cycle; bouts are separated by holds of 0.3-1.5 s,
+and its size by +-10 % a cycle (two variants vary them more: people's
+repetitions may); bouts are separated by holds of 0.3-1.5 s,
 and three times in ten by a move to a new pose (0.5-1.2 s) and a hold.
 The truth: where each cycle starts (the pose the bout starts from) and
 where the last one ends, and both ends of every move.  Scored as
@@ -47,6 +48,8 @@ class Variant:
     size: float = 0.6  #: the curve's reach, as a share of the skeleton's typical distance between two poses
     fps: float = 60.0
     noise: float = 0.002
+    drift: float = 0.2  #: the period drifts by up to this share over a bout
+    spread: float = 0.1  #: each cycle's size is the curve's times 1 +- up to this
 
 
 VARIANTS = (
@@ -57,6 +60,8 @@ VARIANTS = (
     Variant("noisy", "noise x5", noise=0.01),
     Variant("30 fps", "at 30 fps", fps=30.0),
     Variant("120 fps", "at 120 fps", fps=120.0),
+    Variant("uneven size", "each cycle's size +-30 %", spread=0.3),
+    Variant("uneven tempo", "the period drifting +-40 %", drift=0.4),
 )
 
 Curve = Callable[[np.ndarray], np.ndarray]  # phase in [0, 1) -> offsets from the start pose (rows)
@@ -135,8 +140,8 @@ def generate(variant: Variant, seed: int, seconds: float = 90.0) -> repetitions.
         phase, rate = rng.uniform(0, 2 * np.pi), rng.uniform(0.5, 2.0)
         start = t
         for k in range(count):
-            n = round(period * (1 + 0.2 * np.sin(phase + rate * 2 * np.pi * k / count)))
-            pieces.append(pose + (1 + rng.uniform(-0.1, 0.1)) * shape(np.arange(n) / n))
+            n = round(period * (1 + variant.drift * np.sin(phase + rate * 2 * np.pi * k / count)))
+            pieces.append(pose + (1 + rng.uniform(-variant.spread, variant.spread)) * shape(np.arange(n) / n))
             truth.append(t)
             t += n
         truth.append(t)

@@ -458,7 +458,8 @@ with one constant changed at a time:
 constant was chosen and never used to choose one): each cycle one periodic curve through a real pose
 (a swing there and back, a circle at an even speed, a figure of eight, a random sum of harmonics, a stroke that rests
 at its start for a quarter of each cycle), repeated 3-30 times with the period drifting by ±20 % and
-the size by ±10 % a cycle, bouts between holds and moves to new poses. Scored as above; "at 1/3 s
+the size by ±10 % a cycle (±40 % and ±30 % in the two uneven variants), bouts between holds and moves to
+new poses. Scored as above; "at 1/3 s
 strict" is strict F1 at 1/3 s.
 
 {built_apart}

@@ -75,13 +75,13 @@ def _visiting_order(P: np.ndarray) -> np.ndarray:
     return np.argsort(np.linalg.norm(P - P.mean(axis=0), axis=1), kind="stable")
 
 
-def _leaders(P: np.ndarray, size: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
-    """Leaders (indices into ``P``) and each path's leader number: a path joins the nearest leader within
-    ``radius`` (a share of the larger of the two sizes), else leads."""
+def _leaders(P: np.ndarray, size: np.ndarray, radius: float, order: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Leaders (indices into ``P``) and each path's leader number: visited in ``order``, a path joins the
+    nearest leader within ``radius`` (a share of the larger of the two sizes), else leads."""
     leaders: list[int] = []
     centres = np.empty_like(P)
     owner = np.empty(len(P), dtype=np.int64)
-    for i in _visiting_order(P).tolist():
+    for i in order.tolist():
         if leaders:
             k = len(leaders)
             d = np.linalg.norm(centres[:k] - P[i], axis=1) / np.maximum(size[leaders], size[i])
@@ -117,10 +117,11 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
         return np.zeros(n, dtype=np.int64)
     # a root-mean-square distance over the moments, as a share of the larger path's size
     size = scales(P)
+    order = _visiting_order(P)
     if n > EXACT_UP_TO:
-        leaders, owner = _leaders(P, size, LEADER_SHARE * tolerance)
+        leaders, owner = _leaders(P, size, LEADER_SHARE * tolerance, order)
     else:  # every path leads, in the order of its values, so that ties break alike whatever the takes' order
-        leaders = _visiting_order(P)
+        leaders = order
         owner = np.empty(n, dtype=np.int64)
         owner[leaders] = np.arange(n)
     if len(leaders) == 1:
@@ -131,7 +132,7 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     raw = group[owner]
     counts = np.bincount(raw)
     first = np.full(len(counts), n)
-    np.minimum.at(first, raw, np.argsort(_visiting_order(P)))
+    np.minimum.at(first, raw, np.argsort(order))
     rank = np.lexsort((first, -counts))
     number = np.empty(len(counts), dtype=np.int64)
     number[rank] = np.arange(len(counts))

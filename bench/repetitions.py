@@ -78,6 +78,8 @@ class Regime:
     varying: bool = False
     #: turns of a circle at an even speed (stirring), each 0.5-1.5 s: no rest or slowing between them
     stirring: bool = False
+    #: degrees each movement of a cycle turns from the one before
+    turn: tuple[float, float] = (60.0, 180.0)
 
 
 REGIMES = (
@@ -89,8 +91,10 @@ REGIMES = (
     Regime("30 fps", "cycles of 1-4 movements at 30 fps", fps=30.0),
     Regime("120 fps", "cycles of 1-4 movements at 120 fps", fps=120.0),
     Regime("noisy", "cycles of 1-4 movements, noise x5", noise=0.01),
-    Regime("varying", "a reach, 1-3 strokes there and back, the return: 4-8 movements a repetition",
-           varying=True),
+    # the strokes go across the reach (sawing, salting): one that turned back along it would retrace the reach
+    # and the return, a there-and-back that people cut at every stroke, not where this truth puts the cut
+    Regime("varying", "a reach, 1-3 strokes there and back across it, the return: 4-8 movements a repetition",
+           varying=True, turn=(60.0, 135.0)),
     Regime("stirring", "turns of a circle at an even speed, 0.5-1.5 s each, no slowing between them", stirring=True),
 )
 BY_NAME = {r.name: r for r in REGIMES}
@@ -140,10 +144,11 @@ class _Moves:
         return X
 
 
-def _cycle_poses(rng: np.random.Generator, pool: np.ndarray, start: np.ndarray, m: int) -> list[np.ndarray]:
+def _cycle_poses(rng: np.random.Generator, pool: np.ndarray, start: np.ndarray, m: int,
+                 turn: tuple[float, float]) -> list[np.ndarray]:  # fmt: skip
     poses, step = [start], None
     for _ in range(m - 1):
-        nxt, _ = synthetic._next_pose(rng, pool, poses[-1], step, (60.0, 180.0))
+        nxt, _ = synthetic._next_pose(rng, pool, poses[-1], step, turn)
         step = nxt - poses[-1]
         poses.append(nxt)
     return poses
@@ -200,7 +205,7 @@ def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> Repe
             continue
         m = 3 if regime.varying else int(rng.integers(regime.movements[0], regime.movements[1] + 1))
         count = int(rng.integers(3, 31))
-        keys = _cycle_poses(rng, pool, pose, m)
+        keys = _cycle_poses(rng, pool, pose, m, regime.turn)
         # legs: (from key, to key); a varying cycle reaches 0 -> 1, strokes 1 -> 2 -> 1, returns 1 -> 0
         legs = [(0, 1), (1, 2), (2, 1), (1, 0)] if regime.varying else [(j, (j + 1) % m) for j in range(m)]
         base = rng.uniform(*regime.duration, size=len(legs)) * fps

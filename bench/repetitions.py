@@ -453,6 +453,7 @@ def anchored_table() -> str:
     on the tuning seeds, without it, as shipped, and with one constant changed at a time."""
     r = core.repetitions
     trials = [("without it", r, {"MIN_VARYING": 10**9}), ("shipped", r, {}), ("steady within 1.5x", r, {"STEADY": 1.5}),
+              ("steady within 2x", r, {"STEADY": 2.0}), ("steady within 3x", r, {"STEADY": 3.0}),
               ("sharing half the kinds", r, {"SHARED_KINDS": 0.5}),
               ("taken only when it covers 1.5x as much as an exact repeat", r, {"ANCHORED_OVER": 1.5})]  # fmt: skip
     rows = _trials_head()

@@ -68,8 +68,10 @@ REST_STRENGTH = 90.0
 MAX_HELD = 16
 #: ... and comes at least this many times in a row: fewer would be a coincidence of one kind recurring
 MIN_VARYING = 3
-#: ... each lasting within this factor of the one before, and sharing at least this share of its kinds
-STEADY = 2.0
+#: ... each lasting within this factor of the one before (one stroke or three between a reach and its return:
+#: 2.0 broke such bouts, 2.5 and 3.0 tie on the worst regime and 2.5 changes less), and sharing at least this
+#: share of its kinds
+STEADY = 2.5
 SHARED_KINDS = 0.3
 #: such a run is taken before an exact repeat of a pattern when it covers this many times as many primitives
 #: (1: whenever it covers more; 1.5 scored lower on the varying regime, ``anchored_table``)

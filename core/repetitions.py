@@ -145,7 +145,8 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, edges: np.ndarray, taken: np.nd
             break
         ends = [b for b in range(a + 1, min(n, a + 2 * period) + 1) if b == n or kinds[b] == anchor or rests[b]]
         inner = max(float(edges[reps[0][0] + 1 : a + 1].max(initial=0.0)), REST_STRENGTH)
-        pauses = [(fits(a, b), b) for b in ends if edges[b] > inner]
+        # the first pause ends the bout: a later one would hold it inside the repetition
+        pauses = [(fits(a, b), b) for b in ends if edges[b] > inner][:1]
         cost, b = min([p for p in pauses if np.isfinite(p[0])] or [(fits(a, b), b) for b in ends],
                       default=(np.inf, 0))  # fmt: skip
         if not np.isfinite(cost):

@@ -216,6 +216,29 @@ def test_repetitions_holding_a_varying_number_of_strokes_are_counted():
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
 
 
+def test_repetitions_of_one_stroke_and_of_three_in_turn_stay_one_bout():
+    # one stroke, then three a little slower, in turn: each repetition lasts 2.2 times the one before or less
+    # than half of it, as slices of bread sawn longer and shorter; the bout must not break there, and the last
+    # repetition ends where the hold after it begins, though with the hold it would last nearer the typical one
+    reach, stroke = np.array([0.0, 0, 0, 0]), np.array([1.0, 0, 0.3, 0])
+    far = np.array([1.2, 0.8, 0.3, 0.3])
+    strokes = [1, 3, 1, 3, 1, 3, 1]
+    parts, starts, t = [np.repeat(reach[None], 45, axis=0)], [], 45
+    for r in strokes:
+        starts.append(t)
+        s = np.linspace(0, 1, 40 if r == 1 else 44, endpoint=False)
+        tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+        for a, b in [(reach, stroke), *[(stroke, far), (far, stroke)] * r, (stroke, reach)]:
+            parts.append(a + tau * (b - a))
+            t += len(s)
+    parts.append(np.repeat(reach[None], 45, axis=0))
+    X = np.concatenate(parts) + np.random.default_rng(1).normal(scale=1e-4, size=(t + 45, 4))
+    seg = core.segment(X, FPS, level="repetition")
+    reps = [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+    assert len(reps) == len(strokes)
+    assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
+
+
 def test_stirring_at_an_even_speed_is_cut_once_a_turn_and_each_turn_is_a_loop():
     # twelve turns of a circle, each 0.8-1.2 s, never slowing: no rest or dip to cut at, yet twelve repetitions
     t = np.concatenate([np.linspace(k, k + 1, round(60 * d), endpoint=False)

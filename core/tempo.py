@@ -27,11 +27,8 @@ TEMPO_FLOOR_HZ = 0.2
 #: ... and a rhythm's band (within a tenth of its frequency) is this many times the spectrum's median power:
 #: noise, whose spectrum is flat, has no tempo
 TEMPO_PROMINENCE = 10.0
-#: the tempo is read in windows this long (seconds), half overlapping: 2 s scores at least as high as 4 s, 8 s or
-#: the whole take in every repeated-work regime on the tuning seeds (the fast one 0.901 against 0.898, and on
-#: twelve more seeds 0.873 against 0.864), and no real take is filtered above 3 Hz with any of them
-#: (bench/repetitions.py, ``window_table``)
-WINDOW_S = 2.0
+#: the tempo is read in windows this long (seconds), half overlapping
+WINDOW_S = 4.0
 #: where a row's cutoff changes, the two are cross-faded over this long (seconds); 0.25 to 2 s score alike on
 #: the repeated-work tuning seeds (bench/repetitions.py)
 RAMP_S = 1.0

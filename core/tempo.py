@@ -27,7 +27,9 @@ TEMPO_FLOOR_HZ = 0.2
 #: ... and a rhythm's band (within a tenth of its frequency) is this many times the spectrum's median power:
 #: noise, whose spectrum is flat, has no tempo
 TEMPO_PROMINENCE = 10.0
-#: the tempo is read in windows this long (seconds), half overlapping
+#: the tempo is read in windows this long (seconds), half overlapping; 2 s leads by 0.003 on the worst repeated-work
+#: regime of the tuning seeds (fast; 0.009 on seeds 106-117) and lowers the other generator's uneven tempo from
+#: 0.909 to 0.893 strict at 1/3 s (bench/periodic.py): no clear lead, so 4 s stays (``window_table``)
 WINDOW_S = 4.0
 #: where a row's cutoff changes, the two are cross-faded over this long (seconds); 0.25 to 2 s score alike on
 #: the repeated-work tuning seeds (bench/repetitions.py)

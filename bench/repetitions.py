@@ -12,8 +12,8 @@ Four benchmarks:
   pauses or by a direct change of pattern, with non-repeated movements
   between them, sensor noise, at 30, 60 and 120 fps.  A one-movement cycle
   is a closed loop traced from rest to rest; in the *varying* regime each
-  repetition is a reach, one to three strokes there and back, and the
-  return, so no pattern of kinds repeats exactly; in *stirring*, turns of a
+  repetition is a reach, one to three strokes there and back across it,
+  and the return, so no pattern of kinds repeats exactly; in *stirring*, turns of a
   circle at an even speed, with no rest or slowing between them.  The truth: each repetition's
   start and the last one's end, and both ends of every non-repeated
   movement (they lie between pauses).  Scored by one-to-one F1 at 1/3 s and

@@ -193,24 +193,36 @@ def test_a_fast_bout_in_a_slow_take_keeps_its_beats():
     assert {c for lo, hi, c in core.tempo.cutoffs(X, FPS, seg.settings) if hi < a or lo > b} == {3.0}
 
 
+def sawing(strokes: list[int], frames: list[int], seed: int):
+    """Repetitions of a reach, ``strokes[k]`` strokes there and back, and the return, each movement of the k-th
+    ``frames[k]`` long; resting 45 frames at both ends.  Returns the features, each repetition's first frame
+    and the last one's end."""
+    reach, stroke = np.array([0.0, 0, 0, 0]), np.array([1.0, 0, 0.3, 0])
+    far = np.array([1.2, 0.8, 0.3, 0.3])
+    parts, starts, t = [np.repeat(reach[None], 45, axis=0)], [], 45
+    for r, n in zip(strokes, frames, strict=True):
+        starts.append(t)
+        s = np.linspace(0, 1, n, endpoint=False)
+        tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+        for a, b in [(reach, stroke), *[(stroke, far), (far, stroke)] * r, (stroke, reach)]:
+            parts.append(a + tau * (b - a))
+            t += n
+    parts.append(np.repeat(reach[None], 45, axis=0))
+    X = np.concatenate(parts) + np.random.default_rng(seed).normal(scale=1e-4, size=(t + 45, 4))
+    return X, starts, t
+
+
+def repetitions_of(X: np.ndarray) -> tuple[core.Segmentation, list[tuple[int, int]]]:
+    seg = core.segment(X, FPS, level="repetition")
+    return seg, [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+
+
 def test_repetitions_holding_a_varying_number_of_strokes_are_counted():
     # a reach, one to three strokes there and back, and the return, seven times: no pattern of kinds repeats
     # exactly, but every repetition starts with the reach and lasts about as long as the one before
-    reach, stroke = np.array([0.0, 0, 0, 0]), np.array([1.0, 0, 0.3, 0])
-    far = np.array([1.2, 0.8, 0.3, 0.3])
     strokes = [2, 3, 2, 1, 2, 2, 3]
-    s = np.linspace(0, 1, 36, endpoint=False)
-    tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
-    parts, starts, t = [np.repeat(reach[None], 45, axis=0)], [], 45
-    for r in strokes:
-        starts.append(t)
-        for a, b in [(reach, stroke), *[(stroke, far), (far, stroke)] * r, (stroke, reach)]:
-            parts.append(a + tau * (b - a))
-            t += len(s)
-    parts.append(np.repeat(reach[None], 45, axis=0))
-    X = np.concatenate(parts) + np.random.default_rng(0).normal(scale=1e-4, size=(t + 45, 4))
-    seg = core.segment(X, FPS, level="repetition")
-    reps = [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+    X, starts, t = sawing(strokes, [36] * len(strokes), seed=0)
+    seg, reps = repetitions_of(X)
     assert len(reps) == len(strokes)
     assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
@@ -220,21 +232,9 @@ def test_repetitions_of_one_stroke_and_of_three_in_turn_stay_one_bout():
     # one stroke, then three a little slower, in turn: each repetition lasts 2.2 times the one before or less
     # than half of it, as slices of bread sawn longer and shorter; the bout must not break there, and the last
     # repetition ends where the hold after it begins, though with the hold it would last nearer the typical one
-    reach, stroke = np.array([0.0, 0, 0, 0]), np.array([1.0, 0, 0.3, 0])
-    far = np.array([1.2, 0.8, 0.3, 0.3])
     strokes = [1, 3, 1, 3, 1, 3, 1]
-    parts, starts, t = [np.repeat(reach[None], 45, axis=0)], [], 45
-    for r in strokes:
-        starts.append(t)
-        s = np.linspace(0, 1, 40 if r == 1 else 44, endpoint=False)
-        tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
-        for a, b in [(reach, stroke), *[(stroke, far), (far, stroke)] * r, (stroke, reach)]:
-            parts.append(a + tau * (b - a))
-            t += len(s)
-    parts.append(np.repeat(reach[None], 45, axis=0))
-    X = np.concatenate(parts) + np.random.default_rng(1).normal(scale=1e-4, size=(t + 45, 4))
-    seg = core.segment(X, FPS, level="repetition")
-    reps = [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+    X, starts, t = sawing(strokes, [40 if r == 1 else 44 for r in strokes], seed=1)
+    _, reps = repetitions_of(X)
     assert len(reps) == len(strokes)
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
 

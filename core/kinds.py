@@ -36,9 +36,8 @@ from .pca import kept
 POINTS = 8
 #: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
 #: the value whose worse labelled pick-and-place person scores best among those whose worst repeated-work
-#: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``); 0.3 leads
-#: that regime by 0.038, in the varying regime alone, which on twelve more seeds (106-117) scores 0.753 at 0.3
-#: and 0.757 at 0.35: the six seeds' noise, not a lead
+#: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``: 0.3, 0.35
+#: and 0.45 lie within 0.001 of each other there)
 TOLERANCE = 0.35
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1

@@ -146,10 +146,11 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, edges: np.ndarray, taken: np.nd
             break
         ends = [b for b in range(a + 1, min(n, a + 2 * period) + 1) if b == n or kinds[b] == anchor or rests[b]]
         inner = max(float(edges[reps[0][0] + 1 : a + 1].max(initial=0.0)), REST_STRENGTH)
-        # the first pause ends the bout: a later one would hold it inside the repetition
-        pauses = [(fits(a, b), b) for b in ends if edges[b] > inner][:1]
-        cost, b = min([p for p in pauses if np.isfinite(p[0])] or [(fits(a, b), b) for b in ends],
-                      default=(np.inf, 0))  # fmt: skip
+        # the first pause ends the bout when the repetition fits there: a later one would hold it inside
+        pause = next((b for b in ends if edges[b] > inner), None)
+        cost, b = (fits(a, pause), pause) if pause is not None else (np.inf, 0)
+        if not np.isfinite(cost):
+            cost, b = min(((fits(a, b), b) for b in ends), default=(np.inf, 0))
         if not np.isfinite(cost):
             break
         reps.append((a, b))

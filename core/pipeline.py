@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import itertools
 import time
+from collections import Counter
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -210,8 +211,15 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
         spread = {k: np.repeat(v, found.count) for k, v in
                   (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip
         return {"boundaries": rows, "strengths": strengths, "kinds": kind, **spread}
-    patterns: dict[tuple[int, ...], int] = {}
     held = [tuple(kind[f : f + c].tolist()) for f, c in zip(found.first.tolist(), found.count.tolist(), strict=True)]
+    # a bout's repetitions are one kind, the pattern most of them hold: a primitive whose kind flickers
+    # (a stroke a little longer than the rest) does not make its repetition another kind of repetition
+    for b in set(found.bouts.tolist()) - {-1}:
+        mine = np.flatnonzero(found.bouts == b).tolist()
+        common = Counter(held[i] for i in mine).most_common(1)[0][0]  # ties: the one that comes first
+        for i in mine:
+            held[i] = common
+    patterns: dict[tuple[int, ...], int] = {}
     pattern = np.array([patterns.setdefault(h, len(patterns)) for h in held], dtype=np.int64)
     return {
         "boundaries": found.boundaries,

@@ -226,6 +226,12 @@ def test_repetitions_holding_a_varying_number_of_strokes_are_counted():
     assert len(reps) == len(strokes)
     assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
+    # the repetitions hold three patterns of kinds, but they are one bout's: one kind of repetition
+    prim = seg.at(level="primitive")
+    held = {tuple(prim.kinds[prim.boundaries.searchsorted(a, "right") : prim.boundaries.searchsorted(b, "right")])
+            for a, b in reps}  # fmt: skip
+    assert len(held) >= 3
+    assert len(set(seg.kinds[seg.repetitions > 0].tolist())) == 1
 
 
 def test_repetitions_of_one_stroke_and_of_three_in_turn_stay_one_bout():

@@ -17,7 +17,8 @@ its shape gives it:
 
 A bout repeats one curve 3-30 times, its period drifting by up to +-20 %
 and its size by +-10 % a cycle (two variants vary them more: people's
-repetitions may); bouts are separated by holds of 0.3-1.5 s,
+repetitions may; in one the pose the bout works from drifts, as a body
+leans in or shifts its weight); bouts are separated by holds of 0.3-1.5 s,
 and three times in ten by a move to a new pose (0.5-1.2 s) and a hold.
 The truth: where each cycle starts (the pose the bout starts from) and
 where the last one ends, and both ends of every move.  Scored as
@@ -50,6 +51,7 @@ class Variant:
     noise: float = 0.002
     drift: float = 0.2  #: the period drifts by up to this share over a bout
     spread: float = 0.1  #: each cycle's size is the curve's times 1 +- up to this
+    sway: float = 0.0  #: over a bout the pose it works from drifts by up to this many times the curve's reach
 
 
 VARIANTS = (
@@ -62,6 +64,7 @@ VARIANTS = (
     Variant("120 fps", "at 120 fps", fps=120.0),
     Variant("uneven size", "each cycle's size +-30 %", spread=0.3),
     Variant("uneven tempo", "the period drifting +-40 %", drift=0.4),
+    Variant("swaying", "the pose drifting by up to the curve's reach over a bout", sway=1.0),
 )
 
 Curve = Callable[[np.ndarray], np.ndarray]  # phase in [0, 1) -> offsets from the start pose (rows)
@@ -139,13 +142,21 @@ def generate(variant: Variant, seed: int, seconds: float = 90.0) -> repetitions.
         period = rng.uniform(*variant.period) * fps
         phase, rate = rng.uniform(0, 2 * np.pi), rng.uniform(0.5, 2.0)
         start = t
-        for k in range(count):
-            n = round(period * (1 + variant.drift * np.sin(phase + rate * 2 * np.pi * k / count)))
-            pieces.append(pose + (1 + rng.uniform(-variant.spread, variant.spread)) * shape(np.arange(n) / n))
+        lengths = [round(period * (1 + variant.drift * np.sin(phase + rate * 2 * np.pi * k / count)))
+                   for k in range(count)]  # fmt: skip
+        away = np.zeros_like(pose)
+        if variant.sway:  # the pose the bout works from moves smoothly from its first cycle to its last
+            away = pool[rng.integers(len(pool))] - pose
+            away *= rng.uniform(0.0, variant.sway) * variant.size * typical / max(float(np.linalg.norm(away)), 1e-12)
+        done = np.cumsum([0, *lengths])
+        for k, n in enumerate(lengths):
+            base = pose + synthetic.min_jerk((done[k] + np.arange(n)) / done[-1])[:, None] * away
+            pieces.append(base + (1 + rng.uniform(-variant.spread, variant.spread)) * shape(np.arange(n) / n))
             truth.append(t)
             t += n
         truth.append(t)
         bouts.append(repetitions.Bout(start, t, count, (t - start) / count))
+        pose = pose + away
         hold()
     X = np.concatenate(pieces)
     X = X + rng.normal(scale=variant.noise, size=X.shape)

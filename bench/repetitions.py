@@ -14,7 +14,9 @@ Four benchmarks:
   is a closed loop traced from rest to rest; in the *varying* regime each
   repetition is a reach, one to three strokes there and back across it,
   and the return, so no pattern of kinds repeats exactly; in *stirring*, turns of a
-  circle at an even speed, with no rest or slowing between them.  The truth: each repetition's
+  circle at an even speed, with no rest or slowing between them; in
+  *swaying* (built after every constant was chosen, :data:`LATER`) the
+  posture drifts under each bout.  The truth: each repetition's
   start and the last one's end, and both ends of every non-repeated
   movement (they lie between pauses).  Scored by one-to-one F1 at 1/3 s and
   at a quarter of the take's median repetition (at least 0.1 s, at most
@@ -80,6 +82,8 @@ class Regime:
     stirring: bool = False
     #: degrees each movement of a cycle turns from the one before
     turn: tuple[float, float] = (60.0, 180.0)
+    #: over each bout the posture drifts by up to this many typical movements (leaning in, shifting weight)
+    sway: float = 0.0
 
 
 REGIMES = (
@@ -97,7 +101,12 @@ REGIMES = (
            varying=True, turn=(60.0, 135.0)),
     Regime("stirring", "turns of a circle at an even speed, 0.5-1.5 s each, no slowing between them", stirring=True),
 )
-BY_NAME = {r.name: r for r in REGIMES}
+#: regimes built after every constant was chosen: scored on the evaluation seeds, never used to choose one
+LATER = (
+    Regime("swaying", "cycles of 1-4 movements while the posture drifts by up to one movement over each bout",
+           sway=1.0),
+)
+BY_NAME = {r.name: r for r in (*REGIMES, *LATER)}
 
 
 @dataclass(frozen=True)
@@ -232,6 +241,10 @@ def generate(regime: Regime | str, seed: int, *, seconds: float = 100.0) -> Repe
                 t += d * (1.0 - overlap)
         bouts.append(Bout(start, last_end, count, (last_end - start) / count))
         truth.append(last_end)
+        if regime.sway:  # the whole bout drifts, smoothly, from its first repetition to its last
+            drift = _perpendicular(rng, 0 * pose, rng.uniform(0.0, regime.sway) * typical)
+            moves.add(start, last_end - start, drift, 0 * pose, 0 * pose)
+            pose = pose + drift
         # the amplitude changes leave the pose where the cycle started; the next movement starts from there
         direct = rng.uniform() < 0.4
         t = last_end + (0.0 if direct else rng.uniform(*PAUSE) * fps)
@@ -349,17 +362,18 @@ def synthetic_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     exact), and every other method's phase-free F1 with its cuts read as repetition cuts."""
     head = ["regime", "strict", "phase-free", "at 1/3 s", "chance", "count exact", *METHODS[1:]]
     rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
-    for regime in REGIMES:
+    for regime in (*REGIMES, *LATER):
         takes = [generate(regime, s) for s in seeds]
         ours = score(METHODS[0], takes)
         others = [f"{score(m, takes)['free']:.3f}" for m in METHODS[1:]]
-        rows.append(f"| {regime.name} | {ours['strict']:.3f} | **{ours['free']:.3f}** | {ours['third']:.3f} | "
+        name = f"{regime.name} (built later)" if regime in LATER else regime.name
+        rows.append(f"| {name} | {ours['strict']:.3f} | **{ours['free']:.3f}** | {ours['third']:.3f} | "
                     f"{ours['chance']:.3f} | {ours['exact']:.2f} | " + " | ".join(others) + " |")  # fmt: skip
     return "\n".join(rows)
 
 
 def regimes_text() -> str:
-    return "\n".join(f"- *{r.name}*: {r.description}" for r in REGIMES)
+    return "\n".join(f"- *{r.name}*: {r.description}" for r in (*REGIMES, *LATER))
 
 
 @functools.cache

@@ -51,7 +51,8 @@ class Segmentation:
     #: for: used in place of the take's own kinds while the primitives are those
     grouped: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
     #: per segment: its kind (segments that look alike share one; at the repetition level, segments holding
-    #: the same sequence of primitive kinds), see :mod:`core.kinds`
+    #: the same sequence of primitive kinds, every repetition of a bout the sequence most of them hold), see
+    #: :mod:`core.kinds`
     kinds: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
     #: per segment: the bout of repetitions it is (or, at the primitive level, lies in) part of; -1: none
     bouts: np.ndarray = field(default_factory=lambda: np.full(1, -1))

@@ -14,6 +14,11 @@ as its typical one (:data:`DURATION`), whatever primitives they hold; the
 last one ends at the pause after the bout when that is longer than any
 inside it.
 
+A bout that begins where another ends, with no pause between, their
+repetitions about as long and the repetitions at the seam of one path, is
+the same work (:func:`joined`): a posture drifting under it moves a kind's
+paths apart until they part in two.
+
 Repetitions whose primitives vary (a reach, one to three strokes, the
 return) make a bout too (:func:`_anchored`): one kind recurs in a row, each
 repetition lasting about as long as the one before and sharing kinds with
@@ -267,6 +272,37 @@ def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
     return sorted(found)
 
 
+def joined(found: list[list[tuple[int, int]]], Z: np.ndarray, rows: np.ndarray,
+           edges: np.ndarray) -> list[list[tuple[int, int]]]:  # fmt: skip
+    """``found`` (bouts in take order) with each bout that begins where the one before it ends joined to it,
+    when no pause lies between them, their repetitions last about as long (:data:`DURATION`) and the last
+    repetition of the one and the first of the other have one path (within the kinds' tolerance): a body
+    whose posture drifts under the work moves a kind's paths apart until they part in two, and the work
+    goes on as one bout, numbered on."""
+    out: list[list[tuple[int, int]]] = []
+    for reps in found:
+        if out and _continues(out[-1], reps, Z, rows, edges):
+            out[-1] = out[-1] + reps
+        else:
+            out.append(reps)
+    return out
+
+
+def _continues(before: list[tuple[int, int]], after: list[tuple[int, int]], Z: np.ndarray, rows: np.ndarray,
+               edges: np.ndarray) -> bool:  # fmt: skip
+    if before[-1][1] != after[0][0]:
+        return False
+    inner = max(float(edges[reps[0][0] + 1 : reps[-1][1]].max(initial=0.0)) for reps in (before, after))
+    if edges[after[0][0]] > max(inner, REST_STRENGTH):
+        return False
+    typical = [float(np.median([rows[b] - rows[a] for a, b in reps])) for reps in (before, after)]
+    if not DURATION[0] <= typical[1] / typical[0] <= DURATION[1]:
+        return False
+    last, first = before[-1], after[0]
+    P = _kinds.paths(Z, [(rows[last[0]], rows[last[1]]), (rows[first[0]], rows[first[1]])])
+    return float(_kinds.apart(P, 1)[0]) <= _kinds.TOLERANCE
+
+
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
           paths: np.ndarray | None = None, loop_steps: float = LOOP_STEPS) -> Level:  # fmt: skip
     """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
@@ -279,7 +315,7 @@ def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray,
     edges[1:m] = strengths
     rests = edges >= REST_STRENGTH
     P = _kinds.paths(Z, segments) if paths is None else paths
-    found = bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]) if m else []
+    found = joined(bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]), Z, rows, edges) if m else []
     owner = np.full(m, -1)
     number = np.zeros(m, dtype=np.int64)
     heads = np.zeros(m + 1, dtype=bool)  # heads[j]: a segment of this level starts at primitive j

@@ -54,6 +54,20 @@ def test_a_repeated_cycle_is_cut_once_per_repetition_with_the_right_count():
     assert len(set(prim.kinds[inside].tolist())) == 3
 
 
+def test_a_bout_whose_posture_drifts_stays_one_bout_of_one_kind():
+    # twelve repetitions while the body leans away by a cycle's size: the first and the last repetition's
+    # paths lie too far apart to be of one kind, so the kinds part, but the work goes on as one bout
+    X, starts, end = cycles(TRIANGLE, 12)
+    t = np.clip((np.arange(len(X)) - starts[0]) / (end - starts[0]), 0, 1)
+    X = X + (10 * t**3 - 15 * t**4 + 6 * t**5)[:, None] * np.array([0, 0, 0, 1.0])
+    seg = core.segment(X, FPS, level="repetition")
+    prim = seg.at(level="primitive")
+    assert len(set(prim.kinds[prim.repetitions > 0].tolist())) > 3
+    assert seg.repetitions[seg.repetitions > 0].tolist() == list(range(1, 13))
+    assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
+    assert len(set(seg.kinds[seg.repetitions > 0].tolist())) == 1
+
+
 def test_the_level_switch_comes_from_the_cache_and_equals_segmenting_again():
     X, _, _ = cycles(TRIANGLE, 5)
     seg = core.segment(X, FPS)

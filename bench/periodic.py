@@ -169,8 +169,8 @@ def table(seeds: tuple[int, ...] = SEEDS) -> str:
     quarter of the take's median cycle, phase-free and strict at 1/3 s, chance, counts exact, and the best
     other method (phase-free, its cuts read as repetition cuts)."""
     head = ["variant", "what varies", "strict", "phase-free", "at 1/3 s", "at 1/3 s strict", "chance",
-            "count exact", "best other (phase-free)"]  # fmt: skip
-    rows = ["| " + " | ".join(head) + " |", "|---|---|" + "---:|" * 6 + "---|"]
+            "count exact", "one bout", "best other (phase-free)"]  # fmt: skip
+    rows = ["| " + " | ".join(head) + " |", "|---|---|" + "---:|" * 7 + "---|"]
     for variant in VARIANTS:
         takes = [generate(variant, s) for s in seeds]
         ours = repetitions.score(repetitions.METHODS[0], takes)
@@ -178,7 +178,7 @@ def table(seeds: tuple[int, ...] = SEEDS) -> str:
         best = max(others, key=others.get)
         cells = [ours["strict"], ours["free"], ours["third"], ours["third strict"], ours["chance"]]
         rows.append(f"| {variant.name} | {variant.description} | " + " | ".join(f"{x:.3f}" for x in cells)
-                    + f" | {ours['exact']:.2f} | {best} {others[best]:.3f} |")  # fmt: skip
+                    + f" | {ours['exact']:.2f} | {ours['one bout']:.2f} | {best} {others[best]:.3f} |")  # fmt: skip
     return "\n".join(rows)
 
 

@@ -23,7 +23,8 @@ Four benchmarks:
   1/3 s), strictly, and phase-free: each bout's cuts may move by one
   constant offset of up to half a repetition (which point of a cycle starts
   it is a convention).  "Count exact": the share of bouts whose number of
-  repetitions is found exactly.
+  repetitions is found exactly; "one bout": the share whose repetitions are
+  found as one bout, numbered on rather than starting again.
 - **A real task repeated** (:func:`task_table`): one person's pick-and-place
   recordings end to end, each a repetition of the task.
 - **Gait cycles of real walks** (:func:`gait`): the truth is where the same
@@ -289,6 +290,13 @@ def counts_exact(seg: core.Segmentation, take: RepeatedTake) -> list[bool]:
     return [int(((middles > b.start) & (middles < b.end)).sum()) == b.count for b in take.bouts]
 
 
+def one_bout(seg: core.Segmentation, take: RepeatedTake) -> list[bool]:
+    """Per truth bout: whether the repetitions found inside it (by their middles) are all of one bout found,
+    numbered on from one to the last rather than starting again."""
+    found = [((a + b) / 2, bout) for (a, b), n, bout in zip(seg.segments, seg.repetitions, seg.bouts, strict=True) if n]
+    return [len({bout for m, bout in found if b.start < m < b.end}) == 1 for b in take.bouts]
+
+
 def periodic_cuts(Z: np.ndarray, fps: float) -> np.ndarray:
     """The periodicity baseline: the period is the highest autocorrelation peak of the centred reduced
     trajectory between 0.2 and 5 s; cuts fall one period apart at the phase where the speed is lowest on
@@ -333,6 +341,7 @@ def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
     and the share of bouts counted exactly."""
     hits = {"strict": [0, 0, 0], "free": [0, 0, 0], "third": [0, 0, 0], "third strict": [0, 0, 0], "chance": [0, 0, 0]}
     exact: list[bool] = []
+    whole: list[bool] = []
     rng = np.random.default_rng(0)
     for take in takes:
         found, seg = cuts(method, take.features, take.fps)
@@ -352,15 +361,17 @@ def score(method: str, takes: list[RepeatedTake]) -> dict[str, float]:
             hits[key][2] += m.reference
         if method == "hcc+ repetitions":
             exact += counts_exact(seg, take)
+            whole += one_bout(seg, take)
     out = {k: 2 * tp / (p + r) if p + r else 1.0 for k, (tp, p, r) in hits.items()}
     out["exact"] = float(np.mean(exact)) if exact else float("nan")
+    out["one bout"] = float(np.mean(whole)) if whole else float("nan")
     return out
 
 
 def synthetic_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     """Per regime: HCC+ at the repetition level (strict, phase-free, phase-free at 1/3 s, chance, counts
     exact), and every other method's phase-free F1 with its cuts read as repetition cuts."""
-    head = ["regime", "strict", "phase-free", "at 1/3 s", "chance", "count exact", *METHODS[1:]]
+    head = ["regime", "strict", "phase-free", "at 1/3 s", "chance", "count exact", "one bout", *METHODS[1:]]
     rows = ["| " + " | ".join(head) + " |", "|---|" + "---:|" * (len(head) - 1)]
     for regime in (*REGIMES, *LATER):
         takes = [generate(regime, s) for s in seeds]
@@ -368,7 +379,8 @@ def synthetic_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
         others = [f"{score(m, takes)['free']:.3f}" for m in METHODS[1:]]
         name = f"{regime.name} (built later)" if regime in LATER else regime.name
         rows.append(f"| {name} | {ours['strict']:.3f} | **{ours['free']:.3f}** | {ours['third']:.3f} | "
-                    f"{ours['chance']:.3f} | {ours['exact']:.2f} | " + " | ".join(others) + " |")  # fmt: skip
+                    f"{ours['chance']:.3f} | {ours['exact']:.2f} | {ours['one bout']:.2f} | " + " | ".join(others)
+                    + " |")  # fmt: skip
     return "\n".join(rows)
 
 

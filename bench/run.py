@@ -421,7 +421,8 @@ between them, noise. Truth: each repetition's start and the last one's end, and 
 non-repeated movement. F1 at a quarter of the take's median repetition (0.1-1/3 s): strict, and
 phase-free (each bout's cuts may move by one offset of up to half a repetition); "at 1/3 s" is
 phase-free at 1/3 s; chance: the same cuts circularly shifted (strict, 20 draws); "count exact": the
-share of bouts whose number of repetitions is found exactly. The other columns are each method's
+share of bouts whose number of repetitions is found exactly; "one bout": the share whose repetitions are
+found as one bout, numbered on rather than starting again. The other columns are each method's
 phase-free F1 with its cuts read as repetition cuts; *periodicity*: the period from the
 autocorrelation of the reduced trajectory, cuts one period apart at its slowest phase.
 

@@ -6,11 +6,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: a rhythm that raises the cutoff (:func:`core.tempo.per_row`) also keeps ``variance`` of its own velocity in the
-#: components, adding those that carry at least this share of it each: the fewest that reach the take's
-#: variance are where the body goes, and a quick small stroke moves little but fast.  Any share from 0.15 to
-#: 0.3 scores the same on the repeated-work tuning seeds (bench/repetitions.py); 0.1 adds components that
-#: hold the noise of a fast bout and fills the dips between its loops
+#: each rhythm that raises the cutoff (:func:`core.tempo.rhythms`) also keeps ``variance`` of its own velocity in
+#: the components, adding those that carry at least this share of it each: the fewest that reach the take's
+#: variance are where the body goes, and a quick small stroke moves little but fast.  On the worst repeated-work
+#: regime (fast, bench/repetitions.py) over the tuning seeds and twelve more (106-117), 0.25 and 0.3 tie (0.918,
+#: 0.917); 0.35 leads the six tuning seeds (0.921 against 0.911) and trails on the twelve (0.900 against 0.922);
+#: 0.15 scores 0.892; lower shares add components that hold a fast bout's noise and fill the dips between loops
 FAST_SHARE = 0.25
 
 
@@ -26,8 +27,9 @@ class Reduction:
 
 
 def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None) -> Reduction:
-    """Project centred rows onto the fewest components explaining >= ``variance``, and, where rows are marked
-    ``fast``, onto those that carry what moves there too (:data:`FAST_SHARE`).
+    """Project centred rows onto the fewest components explaining >= ``variance``, and, for each rhythm
+    ``fast`` marks (per row, its number from 1; 0: none), onto those that carry what moves in it too
+    (:data:`FAST_SHARE`).
 
     The components come from the SVD of the centred scatter matrix
     (dims x dims), which gives the same components and variances as the SVD
@@ -44,14 +46,18 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
         return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0, np.zeros((1, X.shape[1])))
     k, _ = kept(power, variance)
     chosen = list(range(k))
-    if fast is not None and fast[1:].any():
-        d = np.diff(X, axis=0)[fast[1:]]
-        energy = np.einsum("ij,jk,ik->i", Vt, d.T @ d, Vt)  # each component's share of the fast rows' velocity
-        for j in np.argsort(-energy, kind="stable").tolist():
-            if energy[chosen].sum() >= variance * energy.sum() or energy[j] < FAST_SHARE * energy.sum():
-                break
-            if j >= k:
-                chosen.append(j)
+    if fast is not None:
+        step = np.diff(X, axis=0)
+        for r in np.unique(fast[fast > 0]).tolist():  # each rhythm on its own: pooled, two fast bouts that move
+            d = step[fast[1:] == r]  # in different components would each carry too little of the whole
+            if len(d) == 0:
+                continue
+            energy = np.einsum("ij,jk,ik->i", Vt, d.T @ d, Vt)  # each component's share of the rhythm's velocity
+            for j in np.argsort(-energy, kind="stable").tolist():
+                if energy[chosen].sum() >= variance * energy.sum() or energy[j] < FAST_SHARE * energy.sum():
+                    break
+                if j not in chosen:
+                    chosen.append(j)
         chosen.sort()
     axes = Vt[chosen]
     # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC

@@ -90,6 +90,16 @@ def per_row(X: np.ndarray, fps: float, settings: Settings) -> np.ndarray:
     return out
 
 
+def rhythms(rows: np.ndarray, base: float) -> np.ndarray:
+    """Per row, which rhythm raises its cutoff above ``base`` (numbered from 1; 0: none): each run of rows
+    filtered at one raised cutoff."""
+    raised = rows > base
+    change = np.flatnonzero(np.diff(rows) != 0) + 1
+    run = np.zeros(len(rows), dtype=np.int64)
+    run[change] = 1
+    return np.where(raised, np.cumsum(run) + 1, 0)
+
+
 def filtered(X: np.ndarray, fps: float, settings: Settings,
              rows: np.ndarray | None = None) -> tuple[np.ndarray, float]:  # fmt: skip
     """``X`` low-passed (zero-phase), each row at its own cutoff (``rows``, default :func:`per_row`),

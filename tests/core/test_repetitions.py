@@ -207,6 +207,30 @@ def test_a_fast_bout_in_a_slow_take_keeps_its_beats():
     assert {c for lo, hi, c in core.tempo.cutoffs(X, FPS, seg.settings) if hi < a or lo > b} == {3.0}
 
 
+def test_each_of_several_fast_small_rhythms_keeps_its_own_components():
+    # twelve large reaches, and between them five bouts of small beats at four beats a second, each in joints
+    # of its own: pooled, each bout carries a fifth of the beats' velocity and none would earn a component
+    rng = np.random.default_rng(2)
+    s = np.linspace(0, 1, 60)
+    tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+    t = np.arange(int(4 * FPS)) / FPS
+    pose, parts, bouts = np.zeros(8), [np.zeros((45, 8))], []
+    for k, target in enumerate(rng.normal(size=(12, 3))):
+        target = np.r_[target, np.zeros(5)]
+        parts += [pose + (target - pose) * tau, np.repeat(target[None], 30, axis=0)]
+        pose = target
+        if k % 2 and k < 10:
+            beat = np.zeros((len(t), 8))
+            beat[:, 3 + k // 2] = 0.2 * np.sin(8 * np.pi * t)
+            start = sum(map(len, parts))
+            bouts.append((start, start + len(t)))
+            parts += [pose + beat, np.repeat(pose[None], 30, axis=0)]
+    X = np.vstack(parts) + rng.normal(scale=2e-3, size=(sum(map(len, parts)), 8))
+    seg = core.segment(X, FPS)
+    for a, b in bouts:
+        assert ((seg.boundaries > a) & (seg.boundaries < b)).sum() >= 12
+
+
 def sawing(strokes: list[int], frames: list[int], seed: int):
     """Repetitions of a reach, ``strokes[k]`` strokes there and back, and the return, each movement of the k-th
     ``frames[k]`` long; resting 45 frames at both ends.  Returns the features, each repetition's first frame

@@ -37,7 +37,7 @@ POINTS = 8
 #: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
 #: the value whose worse labelled pick-and-place person scores best among those whose worst repeated-work
 #: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``: 0.3, 0.35
-#: and 0.45 lie within 0.001 of each other there)
+#: and 0.45 lie within 0.002 of each other there)
 TOLERANCE = 0.35
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1

@@ -79,8 +79,8 @@ MIN_VARYING = 3
 STEADY = 2.5
 SHARED_KINDS = 0.3
 #: such a run is taken before an exact repeat of a pattern when it covers this many times as many primitives
-#: (1: whenever it covers more; 1.5 leads the worst regime of the tuning seeds by 0.003 and trails on seeds 106-117,
-#: fast 0.862 against 0.864 and varying 0.893 against 0.908, ``anchored_table``)
+#: (1: whenever it covers more; 1.5 trails on the worst regime of the tuning seeds, fast 0.908 against 0.911,
+#: ``anchored_table``)
 ANCHORED_OVER = 1.0
 
 

@@ -27,12 +27,13 @@ TEMPO_FLOOR_HZ = 0.2
 #: ... and a rhythm's band (within a tenth of its frequency) is this many times the spectrum's median power:
 #: noise, whose spectrum is flat, has no tempo
 TEMPO_PROMINENCE = 10.0
-#: the tempo is read in windows this long (seconds), half overlapping; 2 s leads by 0.003 on the worst repeated-work
-#: regime of the tuning seeds (fast; 0.009 on seeds 106-117) and lowers the other generator's uneven tempo from
-#: 0.909 to 0.893 strict at 1/3 s (bench/periodic.py): no clear lead, so 4 s stays (``window_table``)
+#: the tempo is read in windows this long (seconds), half overlapping; 2 s leads by 0.001 on the worst repeated-work
+#: regime of the tuning seeds (fast) and lowered the other generator's uneven tempo from 0.909 to 0.893 strict at
+#: 1/3 s (bench/periodic.py): no clear lead, so 4 s stays (``window_table``)
 WINDOW_S = 4.0
-#: where a row's cutoff changes, the two are cross-faded over this long (seconds); 0.25 to 2 s score alike on
-#: the repeated-work tuning seeds (bench/repetitions.py)
+#: where a row's cutoff changes, the two are cross-faded over this long (seconds); 2 s leads the worst repeated-work
+#: regime of the tuning seeds by 0.007 (fast) and trails on seeds 106-117 (fast 0.921 against 0.922, loops 0.942
+#: against 0.944), so 1 s stays (bench/repetitions.py)
 RAMP_S = 1.0
 #: a window's cutoff is rounded down to a multiple of this (Hz), so a take is filtered at a few cutoffs
 STEP_HZ = 0.5

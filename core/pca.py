@@ -48,8 +48,10 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
     chosen = list(range(k))
     if fast is not None:
         step = np.diff(X, axis=0)
-        for r in np.unique(fast[fast > 0]).tolist():  # each rhythm on its own: pooled, two fast bouts that move
-            d = step[fast[1:] == r]  # in different components would each carry too little of the whole
+        # each rhythm on its own: pooled, fast bouts that move in different components would each carry too
+        # little of the whole to earn one
+        for r in np.unique(fast[fast > 0]).tolist():
+            d = step[fast[1:] == r]
             if len(d) == 0:
                 continue
             energy = np.einsum("ij,jk,ik->i", Vt, d.T @ d, Vt)  # each component's share of the rhythm's velocity

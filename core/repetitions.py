@@ -136,7 +136,7 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, edges: np.ndarray, taken: np.nd
     that can end at a pause longer than any inside the bout ends there, as the bout does."""
     n = len(kinds)
     anchor = kinds[reps[0][0]]
-    typical = float(np.median([rows[b] - rows[a] for a, b in reps]))
+    typical = _typical(rows, reps)
     rests = edges >= REST_STRENGTH
 
     def fits(a: int, b: int) -> float:
@@ -167,6 +167,11 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, edges: np.ndarray, taken: np.nd
             break
         reps.insert(0, (a, b))
     return reps
+
+
+def _typical(rows: np.ndarray, reps: list[tuple[int, int]]) -> float:
+    """The median length (rows) of the repetitions ``reps`` (primitive ranges [a, b))."""
+    return float(np.median([rows[b] - rows[a] for a, b in reps]))
 
 
 def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int, int]]]:
@@ -295,8 +300,7 @@ def _continues(before: list[tuple[int, int]], after: list[tuple[int, int]], Z: n
     inner = max(float(edges[reps[0][0] + 1 : reps[-1][1]].max(initial=0.0)) for reps in (before, after))
     if edges[after[0][0]] > max(inner, REST_STRENGTH):
         return False
-    typical = [float(np.median([rows[b] - rows[a] for a, b in reps])) for reps in (before, after)]
-    if not DURATION[0] <= typical[1] / typical[0] <= DURATION[1]:
+    if not DURATION[0] <= _typical(rows, after) / _typical(rows, before) <= DURATION[1]:
         return False
     last, first = before[-1], after[0]
     P = _kinds.paths(Z, [(rows[last[0]], rows[last[1]]), (rows[first[0]], rows[first[1]])])

@@ -284,17 +284,21 @@ def phase_free(found: np.ndarray, take: RepeatedTake, tol: float) -> np.ndarray:
     return out
 
 
+def found_in(seg: core.Segmentation, take: RepeatedTake) -> list[list[int]]:
+    """Per truth bout: the bout found of each repetition found inside it (by its middle)."""
+    found = [((a + b) / 2, bout) for (a, b), n, bout in zip(seg.segments, seg.repetitions, seg.bouts, strict=True) if n]
+    return [[bout for m, bout in found if b.start < m < b.end] for b in take.bouts]
+
+
 def counts_exact(seg: core.Segmentation, take: RepeatedTake) -> list[bool]:
-    """Per truth bout: whether the repetitions found inside it (by their middles) are as many."""
-    middles = np.array([(a + b) / 2 for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n])
-    return [int(((middles > b.start) & (middles < b.end)).sum()) == b.count for b in take.bouts]
+    """Per truth bout: whether the repetitions found inside it are as many."""
+    return [len(inside) == b.count for inside, b in zip(found_in(seg, take), take.bouts, strict=True)]
 
 
 def one_bout(seg: core.Segmentation, take: RepeatedTake) -> list[bool]:
-    """Per truth bout: whether the repetitions found inside it (by their middles) are all of one bout found,
-    numbered on from one to the last rather than starting again."""
-    found = [((a + b) / 2, bout) for (a, b), n, bout in zip(seg.segments, seg.repetitions, seg.bouts, strict=True) if n]
-    return [len({bout for m, bout in found if b.start < m < b.end}) == 1 for b in take.bouts]
+    """Per truth bout: whether the repetitions found inside it are all of one bout found, numbered on from one
+    to the last rather than starting again."""
+    return [len(set(inside)) == 1 for inside in found_in(seg, take)]
 
 
 def periodic_cuts(Z: np.ndarray, fps: float) -> np.ndarray:

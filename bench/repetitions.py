@@ -430,12 +430,14 @@ def tolerance_table(values: tuple[float, ...] = (0.3, 0.35, 0.45, 0.6)) -> str:
     recordings = labels.load()
     feats = [labels.rotation_features(r.markers) for r in recordings]
     people = labels.people(recordings)
-    rows = ["| tolerance | " + " | ".join(f"ARI {p}" for p in people) + " | worst regime (tuning seeds) |",
-            "|---:|" + "---:|" * (len(people) + 1)]  # fmt: skip
+    head = [f"ARI {p}" for p in people] + [f"ARI {p}, six movements" for p in people]
+    rows = ["| tolerance | " + " | ".join(head) + " | worst regime (tuning seeds) |",
+            "|---:|" + "---:|" * (len(head) + 1)]  # fmt: skip
     for value in values:
         with constants(core.kinds, TOLERANCE=value):
-            ari = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx])[0] for idx in people.values()]
+            got = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx]) for idx in people.values()]
             worst = min(score(METHODS[0], t)["free"] for t in takes.values())
+        ari = [g["all"][0] for g in got] + [g["six"][0] for g in got]
         mark = " (shipped)" if value == core.kinds.TOLERANCE else ""
         rows.append(f"| {value:g}{mark} | " + " | ".join(f"{a:.3f}" for a in ari) + f" | {worst:.3f} |")
     return "\n".join(rows)
@@ -654,43 +656,48 @@ def _kmeans(points: np.ndarray, k: int, seed: int = 0) -> np.ndarray:
     return best
 
 
-def kinds_scores(recordings: list, features: list[np.ndarray]) -> tuple[float, float, int, int]:
+def kinds_scores(recordings: list, features: list[np.ndarray]) -> dict[str, tuple[float, float, int, int]]:
     """ARI of :func:`core.group`'s kinds, and of the k-means baseline given the true number of kinds, over
-    the labelled segments of ``recordings`` pooled; and how many kinds were found and how many labels."""
+    the labelled segments of ``recordings`` pooled; and how many kinds were found and how many labels: over
+    every labelled segment ("all") and over the six movements alone, ``idle`` left out ("six")."""
     segs = _people_segments(recordings, [core.segment(X, labels.FPS) for X in features])
     found = core.group(list(zip(features, segs, strict=True)))
-    truth, ours, index = [], [], []
-    for rec, seg, k in zip(recordings, segs, found, strict=True):
+    # the baseline: each labelled segment's start pose, end pose and direction in the same shared space
+    spaces = core.kinds.shared_space([(s.trajectory, s.basis) for s in segs], segs[0].settings.variance)
+    truth, ours, points = [], [], []
+    for rec, seg, k, Y in zip(recordings, segs, found, spaces, strict=True):
         for j, i in enumerate(_named(rec, seg)):
             if i is not None:
                 truth.append(rec.labelled[i][2])
                 ours.append(int(k[j]))
-                index.append((len(index), j))
-    # the baseline: each labelled segment's start pose, end pose and direction in the same shared space
-    spaces = core.kinds.shared_space([(s.trajectory, s.basis) for s in segs], segs[0].settings.variance)
-    points = []
-    for rec, seg, Y in zip(recordings, segs, spaces, strict=True):
-        for j, i in enumerate(_named(rec, seg)):
-            if i is not None:
                 a, b = seg.segments[j]
                 d = Y[b] - Y[a]
                 points.append(np.concatenate([Y[a], Y[b], d / max(np.linalg.norm(d), 1e-12)]))
-    points = np.array(points)
-    points = (points - points.mean(0)) / np.maximum(points.std(0), 1e-12)
-    baseline = _kmeans(points, len(set(truth)))
-    return adjusted_rand(truth, ours), adjusted_rand(truth, baseline.tolist()), len(set(ours)), len(set(truth))
+    out = {}
+    for name, keep in (("all", np.ones(len(truth), dtype=bool)), ("six", np.array(truth) != "idle")):
+        t = [x for x, k in zip(truth, keep, strict=True) if k]
+        o = [x for x, k in zip(ours, keep, strict=True) if k]
+        p = np.array(points)[keep]
+        baseline = _kmeans((p - p.mean(0)) / np.maximum(p.std(0), 1e-12), len(set(t)))
+        out[name] = (adjusted_rand(t, o), adjusted_rand(t, baseline.tolist()), len(set(o)), len(set(t)))
+    return out
 
 
 def kinds_table() -> str:
-    """ARI per person and over both people, on the rotation-like features."""
+    """ARI per person and over both people, on the rotation-like features: over every labelled segment, and
+    over the six movements alone (``idle`` left out)."""
     recordings = labels.load()
     feats = [labels.rotation_features(r.markers) for r in recordings]
-    rows = ["| takes | kinds found | ARI (core.group) | ARI (k-means, true k) |", "|---|---:|---:|---:|"]
+    rows = ["| takes | kinds found | ARI (core.group) | ARI (k-means, true k) | six movements: kinds found | "
+            "ARI (core.group) | ARI (k-means, k = 6) |", "|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
     groups = {**labels.people(recordings), "both people": list(range(len(recordings)))}
     for name, idx in groups.items():
         recs = [recordings[i] for i in idx]
-        ours, base, found, true = kinds_scores(recs, [feats[i] for i in idx])
-        rows.append(f"| {name} ({len(idx)} takes) | {found} (labels: {true}) | {ours:.3f} | {base:.3f} |")
+        scores = kinds_scores(recs, [feats[i] for i in idx])
+        ours, base, found, true = scores["all"]
+        six, six_base, six_found, _ = scores["six"]
+        rows.append(f"| {name} ({len(idx)} takes) | {found} (labels: {true}) | {ours:.3f} | {base:.3f} | "
+                    f"{six_found} | {six:.3f} | {six_base:.3f} |")  # fmt: skip
     return "\n".join(rows)
 
 

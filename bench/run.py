@@ -480,7 +480,9 @@ where each recording's first labelled movement starts. F1 at 1/3 s; chance stric
 
 **Kinds against people**: the adjusted Rand index between `core.group`'s kinds of the labelled
 segments and the labels' names, pooled over each person's takes and over both, beside k-means on each
-segment's start pose, end pose and direction (standardised) given the true number of kinds.
+segment's start pose, end pose and direction (standardised) given the true number of kinds: over every
+labelled segment (`idle` among the labels: a hold wherever the arm stopped), and over the six movements
+alone, `idle` left out, as an unseen person's six labels are scored.
 
 {kinds_text}
 

@@ -73,9 +73,9 @@ REST_STRENGTH = 90.0
 MAX_HELD = 16
 #: ... and comes at least this many times in a row: fewer would be a coincidence of one kind recurring
 MIN_VARYING = 3
-#: ... each lasting within this factor of the one before (one stroke or three between a reach and its return:
-#: 2.0 broke such bouts, 2.5 and 3.0 tie on the worst regime and 2.5 changes less), and sharing at least this
-#: share of its kinds
+#: ... each lasting within this factor of the typical one before it (the median of the run so far: one stroke or
+#: three between a reach and its return; 2.0 broke such bouts, 2.5 and 3.0 tie on the worst regime and 2.5
+#: changes less), and sharing at least this share of its kinds
 STEADY = 2.5
 SHARED_KINDS = 0.3
 #: such a run is taken before an exact repeat of a pattern when it covers this many times as many primitives
@@ -177,7 +177,7 @@ def _typical(rows: np.ndarray, reps: list[tuple[int, int]]) -> float:
 def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int, int]]]:
     """The best run of repetitions that start with one kind and hold varying primitives between (a reach,
     one to three strokes, the return): the kind recurs :data:`MIN_VARYING` or more times in a row, each
-    repetition 2 to :data:`MAX_HELD` primitives, lasting within :data:`STEADY` of the one before and sharing
+    repetition 2 to :data:`MAX_HELD` primitives, lasting within :data:`STEADY` of the run's typical one and sharing
     :data:`SHARED_KINDS` of its kinds.  Returns what the run is worth (:func:`_better`, in primitives) and
     its repetitions (primitive ranges [a, b))."""
     best: tuple[float, int, list[tuple[int, int]]] = (0.0, 0, [])
@@ -193,7 +193,7 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
         shares: list[float] = []
         for a, b in zip(at[:-1].tolist(), at[1:].tolist(), strict=True):
             ok = 2 <= b - a <= MAX_HELD and taken[b] == taken[a]
-            share = _shared(work, rows, run[-1], (a, b)) if ok and run else 0.0
+            share = _shared(work, rows, run, (a, b)) if ok and run else 0.0
             if not ok or (run and share < SHARED_KINDS):
                 best = _better(best, run, shares)
                 run, shares = [], []
@@ -204,11 +204,13 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
     return best[0], best[2]
 
 
-def _shared(work: np.ndarray, rows: np.ndarray, before: tuple[int, int], after: tuple[int, int]) -> float:
-    """The share of kinds repetition ``after`` has in common with ``before`` (Jaccard), or 0 when it does not
-    start where that one ends or lasts more than :data:`STEADY` times longer or shorter."""
-    (pa, pb), (a, b) = before, after
-    ratio = (rows[b] - rows[a]) / max(rows[pb] - rows[pa], 1)
+def _shared(work: np.ndarray, rows: np.ndarray, run: list[tuple[int, int]], after: tuple[int, int]) -> float:
+    """The share of kinds repetition ``after`` has in common with the last of ``run`` (Jaccard), or 0 when it
+    does not start where that one ends or lasts more than :data:`STEADY` times longer or shorter than the run's
+    typical one: measured against the median, one short repetition (a single stroke) does not break a run whose
+    repetitions hold one to three."""
+    (pa, pb), (a, b) = run[-1], after
+    ratio = (rows[b] - rows[a]) / max(_typical(rows, run), 1)
     if pb != a or not 1 / STEADY <= ratio <= STEADY:
         return 0.0
     mine, theirs = set(work[a:b].tolist()), set(work[pa:pb].tolist())

@@ -283,6 +283,17 @@ def test_repetitions_of_one_stroke_and_of_three_in_turn_stay_one_bout():
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
 
 
+def test_one_short_repetition_does_not_break_a_bout_of_varying_ones():
+    # slices of two strokes, one of a single stroke, then one of three a little slower: 2.6 times as long as
+    # the single one before it, 1.7 times the typical one; measured against the one before, the bout broke there
+    strokes = [2, 2, 2, 1, 3, 2, 2]
+    X, starts, t = sawing(strokes, [46 if r == 3 else 36 for r in strokes], seed=2)
+    seg, reps = repetitions_of(X)
+    assert len(reps) == len(strokes)
+    assert len(set(seg.bouts[seg.repetitions > 0].tolist())) == 1
+    assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
+
+
 def test_stirring_at_an_even_speed_is_cut_once_a_turn_and_each_turn_is_a_loop():
     # twelve turns of a circle, each 0.8-1.2 s, never slowing: no rest or dip to cut at, yet twelve repetitions
     t = np.concatenate([np.linspace(k, k + 1, round(60 * d), endpoint=False)

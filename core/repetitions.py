@@ -74,8 +74,9 @@ MAX_HELD = 16
 #: ... and comes at least this many times in a row: fewer would be a coincidence of one kind recurring
 MIN_VARYING = 3
 #: ... each lasting within this factor of the typical one before it (the median of the run so far: one stroke or
-#: three between a reach and its return; 2.0 broke such bouts, 2.5 and 3.0 tie on the worst regime and 2.5
-#: changes less), and sharing at least this share of its kinds
+#: three between a reach and its return). On the tuning seeds 2.0 leads the worst regime by 0.001 (fast, 0.914)
+#: but its varying regime falls to 0.871 on seeds 106-117 (2.5: 0.916); 3.0 trails (0.911).  And sharing at least
+#: this share of its kinds
 STEADY = 2.5
 SHARED_KINDS = 0.3
 #: such a run is taken before an exact repeat of a pattern when it covers this many times as many primitives

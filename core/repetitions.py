@@ -40,6 +40,7 @@ jumps where it wraps by no more than that many frames of its own motion.
 
 from __future__ import annotations
 
+import bisect
 import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -191,27 +192,36 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
             continue
         at = order[lo:hi]
         run: list[tuple[int, int]] = []
+        lengths: list[int] = []  # the run's repetitions' lengths (rows), kept sorted for their median
         shares: list[float] = []
         for a, b in zip(at[:-1].tolist(), at[1:].tolist(), strict=True):
             ok = 2 <= b - a <= MAX_HELD and taken[b] == taken[a]
-            share = _shared(work, rows, run, (a, b)) if ok and run else 0.0
+            share = _shared(work, rows, run[-1], (a, b), _median(lengths)) if ok and run else 0.0
             if not ok or (run and share < SHARED_KINDS):
                 best = _better(best, run, shares)
-                run, shares = [], []
+                run, lengths, shares = [], [], []
             if ok:
                 shares.append(share)
                 run.append((a, b))
+                bisect.insort(lengths, int(rows[b] - rows[a]))
         best = _better(best, run, shares)
     return best[0], best[2]
 
 
-def _shared(work: np.ndarray, rows: np.ndarray, run: list[tuple[int, int]], after: tuple[int, int]) -> float:
-    """The share of kinds repetition ``after`` has in common with the last of ``run`` (Jaccard), or 0 when it
-    does not start where that one ends or lasts more than :data:`STEADY` times longer or shorter than the run's
-    typical one: measured against the median, one short repetition (a single stroke) does not break a run whose
-    repetitions hold one to three."""
-    (pa, pb), (a, b) = run[-1], after
-    ratio = (rows[b] - rows[a]) / max(_typical(rows, run), 1)
+def _median(ordered: list[int]) -> float:
+    """The median of a sorted list (as :func:`numpy.median` gives it), without sorting it again."""
+    n = len(ordered)
+    return (ordered[(n - 1) // 2] + ordered[n // 2]) / 2 if n else 0.0
+
+
+def _shared(work: np.ndarray, rows: np.ndarray, before: tuple[int, int], after: tuple[int, int],
+            typical: float) -> float:  # fmt: skip
+    """The share of kinds repetition ``after`` has in common with ``before`` (Jaccard), or 0 when it does not
+    start where that one ends or lasts more than :data:`STEADY` times longer or shorter than ``typical`` (the
+    median of the run so far): one short repetition (a single stroke) does not break a run whose repetitions
+    hold one to three."""
+    (pa, pb), (a, b) = before, after
+    ratio = (rows[b] - rows[a]) / max(typical, 1)
     if pb != a or not 1 / STEADY <= ratio <= STEADY:
         return 0.0
     mine, theirs = set(work[a:b].tolist()), set(work[pa:pb].tolist())

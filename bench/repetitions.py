@@ -673,11 +673,10 @@ def kinds_scores(recordings: list, features: list[np.ndarray]) -> dict[str, tupl
                 a, b = seg.segments[j]
                 d = Y[b] - Y[a]
                 points.append(np.concatenate([Y[a], Y[b], d / max(np.linalg.norm(d), 1e-12)]))
+    truth, ours, points = np.array(truth), np.array(ours), np.array(points)
     out = {}
-    for name, keep in (("all", np.ones(len(truth), dtype=bool)), ("six", np.array(truth) != "idle")):
-        t = [x for x, k in zip(truth, keep, strict=True) if k]
-        o = [x for x, k in zip(ours, keep, strict=True) if k]
-        p = np.array(points)[keep]
+    for name, keep in (("all", np.ones(len(truth), dtype=bool)), ("six", truth != "idle")):
+        t, o, p = truth[keep].tolist(), ours[keep].tolist(), points[keep]
         baseline = _kmeans((p - p.mean(0)) / np.maximum(p.std(0), 1e-12), len(set(t)))
         out[name] = (adjusted_rand(t, o), adjusted_rand(t, baseline.tolist()), len(set(o)), len(set(t)))
     return out

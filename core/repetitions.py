@@ -21,8 +21,8 @@ paths apart until they part in two.
 
 Repetitions whose primitives vary (a reach, one to three strokes, the
 return) make a bout too (:func:`_anchored`): one kind recurs in a row, each
-repetition lasting about as long as the one before and sharing kinds with
-it.  Such a run is taken before an exact repeat when it covers more
+repetition lasting about as long as the typical one before it and sharing
+kinds with the one before.  Such a run is taken before an exact repeat when it covers more
 (:data:`ANCHORED_OVER`).
 
 The phase (:data:`PHASE`): every repetition of a bout starts at the same
@@ -173,7 +173,7 @@ def _extend(kinds: np.ndarray, rows: np.ndarray, edges: np.ndarray, taken: np.nd
 
 def _typical(rows: np.ndarray, reps: list[tuple[int, int]]) -> float:
     """The median length (rows) of the repetitions ``reps`` (primitive ranges [a, b))."""
-    return float(np.median([rows[b] - rows[a] for a, b in reps]))
+    return _median(sorted(int(rows[b] - rows[a]) for a, b in reps))
 
 
 def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int, int]]]:
@@ -209,9 +209,9 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
 
 
 def _median(ordered: list[int]) -> float:
-    """The median of a sorted list (as :func:`numpy.median` gives it), without sorting it again."""
+    """The median of a sorted, non-empty list (as :func:`numpy.median` gives it), without sorting it again."""
     n = len(ordered)
-    return (ordered[(n - 1) // 2] + ordered[n // 2]) / 2 if n else 0.0
+    return (ordered[(n - 1) // 2] + ordered[n // 2]) / 2
 
 
 def _shared(work: np.ndarray, rows: np.ndarray, before: tuple[int, int], after: tuple[int, int],

@@ -23,7 +23,7 @@ Repetitions whose primitives vary (a reach, one to three strokes, the
 return) make a bout too (:func:`_anchored`): one kind recurs in a row, each
 repetition lasting about as long as the typical one before it and sharing
 kinds with the one before.  Such a run is taken before an exact repeat when it covers more
-(:data:`ANCHORED_OVER`).
+(:data:`ANCHORED_OVER`), and gives way to one spanning it with more repetitions.
 
 The phase (:data:`PHASE`): every repetition of a bout starts at the same
 point of its cycle, where the bout's first full repetition starts; the other
@@ -180,9 +180,11 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
     """The best run of repetitions that start with one kind and hold varying primitives between (a reach,
     one to three strokes, the return): the kind recurs :data:`MIN_VARYING` or more times in a row, each
     repetition 2 to :data:`MAX_HELD` primitives, lasting within :data:`STEADY` of the run's typical one and sharing
-    :data:`SHARED_KINDS` of its kinds.  Returns what the run is worth (:func:`_better`, in primitives) and
-    its repetitions (primitive ranges [a, b))."""
-    best: tuple[float, int, list[tuple[int, int]]] = (0.0, 0, [])
+    :data:`SHARED_KINDS` of its kinds.  Returns what the run is worth (:func:`_worth`, in primitives) and
+    its repetitions (primitive ranges [a, b)).
+
+    The run worth most gives way to one that spans it with more repetitions (:func:`_finer`)."""
+    runs: list[tuple[float, list[tuple[int, int]]]] = []
     free = np.flatnonzero(work >= 0)
     taken = np.concatenate([[0], np.cumsum(work < 0)])  # taken[j]: primitives before j already in a bout
     order = free[np.argsort(work[free], kind="stable")]  # every free primitive, by kind, in take order
@@ -198,14 +200,17 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
             ok = 2 <= b - a <= MAX_HELD and taken[b] == taken[a]
             share = _shared(work, rows, run[-1], (a, b), _median(lengths)) if ok and run else 0.0
             if not ok or (run and share < SHARED_KINDS):
-                best = _better(best, run, shares)
+                _keep(runs, run, shares)
                 run, lengths, shares = [], [], []
             if ok:
                 shares.append(share)
                 run.append((a, b))
                 bisect.insort(lengths, int(rows[b] - rows[a]))
-        best = _better(best, run, shares)
-    return best[0], best[2]
+        _keep(runs, run, shares)
+    if not runs:
+        return 0.0, []
+    # the most worth; ties: the one that starts first
+    return _finer(runs, max(runs, key=lambda r: (r[0], -r[1][0][0])))
 
 
 def _median(ordered: list[int]) -> float:
@@ -228,18 +233,32 @@ def _shared(work: np.ndarray, rows: np.ndarray, before: tuple[int, int], after: 
     return len(mine & theirs) / len(mine | theirs)
 
 
-def _better(best: tuple[float, int, list], run: list[tuple[int, int]], shares: list[float]) -> tuple[float, int, list]:
-    """``best`` or ``run``, whichever is worth more: its repetitions, each counted by its share of kinds in
-    common with its neighbour, times the primitives a repetition typically holds (every rotation of a cycle
-    is worth as much, and a kind that also recurs inside a repetition less); ties go to the one that starts
-    first."""
-    if len(run) < MIN_VARYING:
-        return best
+def _keep(runs: list[tuple[float, list[tuple[int, int]]]], run: list[tuple[int, int]], shares: list[float]) -> None:
+    """``run`` added to ``runs`` with its :func:`_worth`, when it has :data:`MIN_VARYING` repetitions."""
+    if len(run) >= MIN_VARYING:
+        runs.append((_worth(run, shares), list(run)))
+
+
+def _worth(run: list[tuple[int, int]], shares: list[float]) -> float:
+    """What a run is worth: its repetitions, each counted by its share of kinds in common with its neighbour,
+    times the primitives a repetition typically holds (every rotation of a cycle is worth as much, and a kind
+    that also recurs inside a repetition less)."""
     alike = shares[1] + sum(shares[1:])  # the first repetition counts as alike as the second
-    worth = alike * float(np.median([b - a for a, b in run]))
-    if worth > best[0] or (worth == best[0] and run[0][0] < best[1]):
-        return (worth, run[0][0], list(run))
-    return best
+    return alike * float(np.median([b - a for a, b in run]))
+
+
+def _finer(runs: list[tuple[float, list[tuple[int, int]]]],
+           best: tuple[float, list[tuple[int, int]]]) -> tuple[float, list[tuple[int, int]]]:  # fmt: skip
+    """``best``, or the run of ``runs`` that spans it with more repetitions (the most worth of those, again
+    until none does): where a reach's strokes fall into primitives of changing kinds, one of those kinds
+    can recur every few repetitions, and its run's long repetitions share more kinds (each holds most of
+    them) than the reaches' run does, though the reaches' run spans the same work with every repetition."""
+    while True:
+        (a, b), count = (best[1][0][0], best[1][-1][1]), len(best[1])
+        wider = [r for r in runs if r[1][0][0] <= a and r[1][-1][1] >= b and len(r[1]) > count]
+        if not wider:
+            return best
+        best = max(wider, key=lambda r: (r[0], -r[1][0][0]))
 
 
 def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray, slowness: np.ndarray, *,

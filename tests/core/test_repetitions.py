@@ -294,6 +294,21 @@ def test_one_short_repetition_does_not_break_a_bout_of_varying_ones():
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
 
 
+def test_a_bout_of_reaches_whose_strokes_change_kind_is_read_once_a_reach():
+    # 23 repetitions of a reach, the strokes (one primitive whose kind changes with how many strokes it
+    # holds) and the return: kind 5 comes back every few repetitions, and a run anchored on it, four long
+    # repetitions that each hold most kinds, shares more kinds between repetitions than the reaches' run
+    middles = [5, 8, 7, 5, 10, 10, 8, 7, 5, 9, 7, 10, 9, 5, 7, 9, 8, 5, 5, 10, 7, 9, 8]
+    held = np.array([k for m in middles for k in (1, m, 0)])
+    rng = np.random.default_rng(0)
+    rows = np.concatenate([[0], np.cumsum(rng.integers(60, 90, size=len(held)))])
+    edges = np.zeros(len(held) + 1)
+    edges[[0, -1]] = np.inf
+    P = rng.normal(size=(len(held), kinds.POINTS * 2))
+    found = repetitions.bouts(held, rows, P, edges, np.zeros(len(held)))
+    assert found == [[(3 * r, 3 * r + 3) for r in range(len(middles))]]
+
+
 def test_stirring_at_an_even_speed_is_cut_once_a_turn_and_each_turn_is_a_loop():
     # twelve turns of a circle, each 0.8-1.2 s, never slowing: no rest or dip to cut at, yet twelve repetitions
     t = np.concatenate([np.linspace(k, k + 1, round(60 * d), endpoint=False)

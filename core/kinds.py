@@ -2,13 +2,18 @@
 
 A primitive is described by its path through pose space, sampled at
 :data:`POINTS` evenly spaced moments from its first row to its last, so the
-same path at any tempo gives the same description.  Two primitives are of a
-kind when those paths lie close: complete linkage over the root-mean-square
-distance between them as a share of the larger one's size (how far its path
-travels from its start), cut at :data:`TOLERANCE`, so the number of kinds is
-chosen by the take itself, small changes of amplitude stay one kind, and a
-small stroke is told from another small stroke as well as a large reach
-from another.
+same path at any tempo gives the same description.  Two paths are as far
+apart as the larger of two distances: the root-mean-square one over the
+moments, and how far apart their first or their last moments lie.  A
+primitive goes from one pose to another, and two that leave from or arrive
+at poses far apart are not alike however close their ways run between (on
+pick-and-place, moving the box along the table and moving the hand down to
+rest leave from one pose and part only at the end).  Two primitives are of a
+kind when complete linkage over that distance, as a share of the larger
+path's size (how far it travels from its start), joins them below
+:data:`TOLERANCE`, so the number of kinds is chosen by the take itself,
+small changes of amplitude stay one kind, and a small stroke is told from
+another small stroke as well as a large reach from another.
 
 Complete linkage is quadratic, so above :data:`EXACT_UP_TO` paths, near-identical
 ones (repeated work holds many) are first gathered into leaders a quarter of
@@ -17,7 +22,7 @@ group in 2.5 s on a busy 2-core machine, 25 MB at the peak (bench/speed.py).
 Up to that many (every take but the longest; a library of a few dozen takes)
 the linkage runs over every path: a leader stands for paths up to a quarter of
 the tolerance from it, and on subject 2's pick-and-place primitives that
-slack alone lowered the ARI against the labels from 0.763 to 0.636.  The paths
+slack alone lowered the ARI against the labels from 0.826 to 0.758.  The paths
 are visited in an order fixed by their values, so the kinds do not depend on
 the order of the takes.
 """
@@ -34,11 +39,11 @@ from .pca import kept
 
 #: moments each primitive's path is sampled at
 POINTS = 8
-#: paths closer than this share of the larger one's size (root-mean-square over the moments) are of a kind;
-#: the value whose worse labelled pick-and-place person scores best among those whose worst repeated-work
-#: regime (tuning seeds) is within 0.03 of the best one's (bench/repetitions.py, ``tolerance_table``: 0.3, 0.35
-#: and 0.45 lie within 0.002 of each other there)
-TOLERANCE = 0.35
+#: paths closer than this share of the larger one's size are of a kind: the value whose worse labelled
+#: pick-and-place person scores best among those whose worst repeated-work regime (tuning seeds) is within 0.03
+#: of the best one's, and of those the one with the best worst regime (bench/repetitions.py, ``tolerance_table``:
+#: 0.45-0.55 tie on people, 0.5 leads the regimes; 0.6 lifts subject 1 and drops subject 2 to 0.547)
+TOLERANCE = 0.5
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1
 #: complete linkage over every path up to this many (0.1 s for 2,000 on a 2-core machine); over leaders above
@@ -83,7 +88,7 @@ def _leaders(P: np.ndarray, size: np.ndarray, radius: float, order: np.ndarray) 
     for i in order.tolist():
         if leaders:
             k = len(leaders)
-            d = np.linalg.norm(centres[:k] - P[i], axis=1) / np.maximum(size[leaders], size[i])
+            d = _distance(centres[:k], P[i]) / np.maximum(size[leaders], size[i])
             j = int(np.argmin(d))
             if d[j] <= radius:
                 owner[i] = j
@@ -95,8 +100,10 @@ def _leaders(P: np.ndarray, size: np.ndarray, radius: float, order: np.ndarray) 
 
 
 def _dissimilarities(P: np.ndarray, size: np.ndarray) -> np.ndarray:
-    """Condensed distances between the paths, each over the larger of the two paths' sizes."""
-    out = pdist(P)
+    """Condensed :func:`_distance` between the paths, each over the larger of the two paths' sizes."""
+    d = P.shape[1] // POINTS
+    ends = np.maximum(pdist(P[:, :d]), pdist(P[:, -d:]))
+    out = np.maximum(pdist(P), np.sqrt(POINTS) * ends)
     at = 0
     for i in range(len(P) - 1):
         row = slice(at, at + len(P) - 1 - i)
@@ -114,7 +121,7 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     tolerance = TOLERANCE if tolerance is None else tolerance
     if float(np.median(sizes(P))) <= 0:
         return np.zeros(n, dtype=np.int64)
-    # a root-mean-square distance over the moments, as a share of the larger path's size
+    # the paths' distance (:func:`_distance`) as a share of the larger path's size
     size = scales(P)
     order = _visiting_order(P)
     if n > EXACT_UP_TO:
@@ -145,7 +152,18 @@ def apart(P: np.ndarray, lag: int, size: np.ndarray | None = None) -> np.ndarray
     if not 0 < lag < len(P):
         return np.empty(0)
     size = scales(P) if size is None else size
-    return np.linalg.norm(P[lag:] - P[:-lag], axis=1) / np.maximum(size[lag:], size[:-lag])
+    return _distance(P[lag:], P[:-lag]) / np.maximum(size[lag:], size[:-lag])
+
+
+def _distance(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """Row by row, how far apart two paths are: the larger of their distance over every moment and that of
+    their first or their last moments, times the square root of :data:`POINTS` (over a path's
+    :func:`scales`, the first is the root-mean-square distance as a share of its size, the second the ends'
+    distance as a share of it)."""
+    d = A.shape[-1] // POINTS
+    square = (A - B) ** 2
+    ends = np.maximum(square[..., :d].sum(axis=-1), square[..., -d:].sum(axis=-1))
+    return np.sqrt(np.maximum(square.sum(axis=-1), POINTS * ends))
 
 
 def scales(P: np.ndarray) -> np.ndarray:

@@ -318,25 +318,44 @@ def joined(found: list[list[tuple[int, int]]], Z: np.ndarray, rows: np.ndarray,
     goes on as one bout, numbered on."""
     out: list[list[tuple[int, int]]] = []
     for reps in found:
-        if out and _continues(out[-1], reps, Z, rows, edges):
-            out[-1] = out[-1] + reps
-        else:
-            out.append(reps)
+        if out:
+            moved = _in_phase(out[-1], reps, edges)
+            if _continues(out[-1], moved, Z, rows, edges):
+                out[-1] = out[-1] + moved
+                continue
+        out.append(reps)
     return out
+
+
+def _in_phase(before: list[tuple[int, int]], after: list[tuple[int, int]], edges: np.ndarray) -> list[tuple[int, int]]:
+    """``after`` with every repetition starting where ``before``'s phase puts it, when it begins less than a
+    repetition after ``before`` ends and no boundary between is stronger than any inside the two: where the
+    kinds part, the pattern is first seen a primitive or two into the cycle.  Its last repetition keeps its
+    end."""
+    gap = after[0][0] - before[-1][1]
+    if not 0 < gap < after[0][1] - after[0][0] or edges[before[-1][1] + 1 : after[0][0] + 1].max() > max(
+        _inner(before, edges), _inner(after, edges), REST_STRENGTH
+    ):
+        return after
+    return [(a - gap, b - gap) for a, b in after[:-1]] + [(after[-1][0] - gap, after[-1][1])]
 
 
 def _continues(before: list[tuple[int, int]], after: list[tuple[int, int]], Z: np.ndarray, rows: np.ndarray,
                edges: np.ndarray) -> bool:  # fmt: skip
     if before[-1][1] != after[0][0]:
         return False
-    inner = max(float(edges[reps[0][0] + 1 : reps[-1][1]].max(initial=0.0)) for reps in (before, after))
-    if edges[after[0][0]] > max(inner, REST_STRENGTH):
+    if edges[after[0][0]] > max(_inner(before, edges), _inner(after, edges), REST_STRENGTH):
         return False
     if not DURATION[0] <= _typical(rows, after) / _typical(rows, before) <= DURATION[1]:
         return False
     last, first = before[-1], after[0]
     P = _kinds.paths(Z, [(rows[last[0]], rows[last[1]]), (rows[first[0]], rows[first[1]])])
     return float(_kinds.apart(P, 1)[0]) <= _kinds.TOLERANCE
+
+
+def _inner(reps: list[tuple[int, int]], edges: np.ndarray) -> float:
+    """The strongest boundary inside a bout (between its first primitive and its end)."""
+    return float(edges[reps[0][0] + 1 : reps[-1][1]].max(initial=0.0))
 
 
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,

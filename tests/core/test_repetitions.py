@@ -113,6 +113,21 @@ def test_no_two_primitives_of_one_kind_are_further_apart_than_the_tolerance():
     assert found.tolist() == [found[0], found[1], found[0], found[1]] and found[0] != found[1]
 
 
+def test_primitives_that_end_far_apart_are_not_of_a_kind_however_close_their_ways():
+    # one path, and the same path bending away over its last moments (moving the box on the table and moving
+    # the hand down to rest: one start, most of the way alike, two ends): 0.2 of the size apart on average
+    # over the moments, 0.6 at the end
+    base = np.linspace(0.0, 1.0, kinds.POINTS)[:, None] * np.array([1.0, 0.5, 0.0])
+    size = kinds.sizes(base.reshape(1, -1))[0]
+    bend = np.zeros_like(base)
+    bend[-3:, 2] = np.array([0.15, 0.3, 0.6]) * size
+    P = np.array([base.ravel(), (base + bend).ravel(), (base + 0.05 * bend).ravel()])
+    gap = np.linalg.norm(bend) / np.sqrt(kinds.POINTS) / size
+    assert gap < kinds.TOLERANCE < 0.6
+    found = kinds.cluster(P)
+    assert found[0] == found[2] != found[1]
+
+
 def test_group_refuses_takes_of_different_skeletons_with_a_clear_message():
     a, _, _ = cycles(TRIANGLE, 3)
     b = np.hstack([a, a[:, :1]])

@@ -423,7 +423,7 @@ def phase_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     return "\n".join(rows)
 
 
-def tolerance_table(values: tuple[float, ...] = (0.3, 0.35, 0.45, 0.6)) -> str:
+def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.45, 0.5, 0.55, 0.6)) -> str:
     """How the kinds' tolerance was chosen: each value's ARI per person and its worst phase-free F1 over the
     repeated-work tuning seeds."""
     takes = tuning_takes()

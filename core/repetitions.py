@@ -209,8 +209,7 @@ def _anchored(work: np.ndarray, rows: np.ndarray) -> tuple[float, list[tuple[int
         _keep(runs, run, shares)
     if not runs:
         return 0.0, []
-    # the most worth; ties: the one that starts first
-    return _finer(runs, max(runs, key=lambda r: (r[0], -r[1][0][0])))
+    return _finer(runs, _most(runs))
 
 
 def _median(ordered: list[int]) -> float:
@@ -258,7 +257,12 @@ def _finer(runs: list[tuple[float, list[tuple[int, int]]]],
         wider = [r for r in runs if r[1][0][0] <= a and r[1][-1][1] >= b and len(r[1]) > count]
         if not wider:
             return best
-        best = max(wider, key=lambda r: (r[0], -r[1][0][0]))
+        best = _most(wider)
+
+
+def _most(runs: list[tuple[float, list[tuple[int, int]]]]) -> tuple[float, list[tuple[int, int]]]:
+    """The run of ``runs`` worth most; ties: the one that starts first."""
+    return max(runs, key=lambda r: (r[0], -r[1][0][0]))
 
 
 def bouts(kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray, slowness: np.ndarray, *,

@@ -18,7 +18,7 @@ another small stroke as well as a large reach from another.
 Complete linkage is quadratic, so above :data:`EXACT_UP_TO` paths, near-identical
 ones (repeated work holds many) are first gathered into leaders a quarter of
 the tolerance apart, and the linkage runs over the leaders: 10,000 primitives
-group in 1.9-3.0 s on a busy 2-core machine, 62 MB at the peak (bench/speed.py).
+group in 1.9 s on a busy 2-core machine, 62 MB at the peak (bench/speed.py).
 Up to that many (every take but the longest; a library of a few dozen takes)
 the linkage runs over every path: a leader stands for paths up to a quarter of
 the tolerance from it, and on subject 2's pick-and-place primitives that

@@ -1,4 +1,4 @@
-"""The repetition level against repeated work with a known truth, a real task, walks' gait cycles; kinds against people.
+"""The repetition level against repeated work with a known truth, a real task, walks and jumps; kinds against people.
 
     .venvs/dev/bin/python bench/repetitions.py        # prints the tables (part of make bench)
 
@@ -29,7 +29,8 @@ Four benchmarks:
   recordings end to end, each a repetition of the task.
 - **Gait cycles of real walks** (:func:`gait`): the truth is where the same
   foot comes down (forward kinematics of the BVH, the foot's height minima
-  while it is slow), which the method never sees.
+  while it is slow), which the method never sees; and **real jumps**
+  (:func:`jumps`): where both feet come down together.
 - **Kinds against people** (:func:`kinds_table`): the adjusted Rand index
   between :func:`core.group`'s kinds and the labels' names on the
   pick-and-place recordings (bench/labels.py), for the people's own
@@ -533,40 +534,80 @@ def foot_contacts(height: np.ndarray, fps: float) -> np.ndarray:
     return np.array(out, dtype=np.int64)
 
 
-def gait(name: str) -> tuple[np.ndarray, float, np.ndarray]:
-    """A walk's features, frame rate and gait-cycle starts (the left foot's contacts), from the BVH."""
+def _take(name: str, feet: tuple[str, ...]) -> tuple[np.ndarray, float, dict[str, np.ndarray]]:
+    """A take's features, frame rate and each foot's height per row, from the BVH (its reference pose left
+    out)."""
     from mocapseg.core import features
     from mocapseg.dev import bvh, kinematics
 
     path = synthetic.ROOT / "tests" / "data" / f"{name}.bvh"
     X = features.stack(bvh.read(path).bones())
-    feet, fps = kinematics.positions(path, WALKS[name])
+    positions, fps = kinematics.positions(path, feet)
     skip = 1 if name in synthetic.REFERENCE_POSE_TAKES else 0
-    return X[skip:], fps, foot_contacts(feet[WALKS[name][0]][skip:, 1], fps)
+    return X[skip:], fps, {foot: positions[foot][skip:, 1] for foot in feet}
+
+
+def gait(name: str) -> tuple[np.ndarray, float, np.ndarray]:
+    """A walk's features, frame rate and gait-cycle starts (the left foot's contacts), from the BVH."""
+    X, fps, height = _take(name, WALKS[name])
+    return X, fps, foot_contacts(height[WALKS[name][0]], fps)
+
+
+#: takes of forward jumps in ``tests/data``, with their feet
+JUMPS = {"01_01": ("LeftFoot", "RightFoot")}
+#: a jump lands where both feet come down within this many seconds of each other ...
+TOGETHER = 0.1
+#: ... and a run of jumps goes on while the next lands within this many seconds (a turn between runs is longer)
+RUN_GAP = 2.5
+
+
+def jumps(name: str) -> tuple[np.ndarray, float, list[np.ndarray]]:
+    """A take's features, frame rate and its runs of jumps, each the rows where a jump lands (both feet come
+    down together, :data:`TOGETHER`), from the BVH; a cycle runs from one landing to the next."""
+    X, fps, height = _take(name, JUMPS[name])
+    left, right = (foot_contacts(height[foot], fps) for foot in JUMPS[name])
+    land = [int(min(a, right[np.argmin(np.abs(right - a))])) for a in left
+            if right.size and np.abs(right - a).min() <= TOGETHER * fps]  # fmt: skip
+    runs = np.split(np.array(land, dtype=np.int64), np.flatnonzero(np.diff(land) > RUN_GAP * fps) + 1)
+    return X, fps, [r for r in runs if len(r) >= 3]
+
+
+def _cycles_f1(found: np.ndarray, fps: float, runs: list[np.ndarray], period: float) -> float:
+    """Phase-free F1 of ``found`` against the cycle starts of ``runs``, pooled, each run scored inside itself
+    (from half a cycle before its first start to half a cycle after its last) at a quarter of ``period``."""
+    tol = quarter(period, fps)
+    matched = predicted = reference = 0
+    for truth in runs:
+        lo, hi = truth[0] - period / 2, truth[-1] + period / 2
+        inside = found[(found > lo) & (found < hi)]
+        # the truth holds only cycle starts, not where the run ends: every cut scored moves with the one offset
+        # (phase_free leaves a bout's first and last tolerance alone, as a synthetic bout's ends are fixed)
+        take = RepeatedTake(np.empty((0, 0)), fps, truth, (Bout(lo - tol, hi + tol, len(truth) - 1, period),), "")
+        m = evaluate.match(phase_free(inside, take, tol), truth, tol)
+        matched, predicted, reference = matched + m.matched, predicted + m.predicted, reference + m.reference
+    return 2 * matched / (predicted + reference) if predicted + reference else 1.0
 
 
 def gait_table() -> str:
-    """Per walk: the cycles the feet give, the repetitions found, and every method's phase-free F1 against the
-    cycle starts (inside the walking part), at a quarter of the median cycle (0.1-1/3 s)."""
-    head = ["walk", "cycles (feet)", "repetitions found", *[f"{m} F1" for m in METHODS]]
-    rows = ["| " + " | ".join(head) + " |", "|---|---:|---:|" + "---:|" * len(METHODS)]
-    for name in WALKS:
-        X, fps, truth = gait(name)
-        period = float(np.median(np.diff(truth)))
-        tol = quarter(period, fps)
-        lo, hi = truth[0] - period / 2, truth[-1] + period / 2  # the walking part, where cuts are scored
-        # the truth holds only cycle starts, not where the walk ends: every cut scored moves with the one offset
-        # (phase_free leaves a bout's first and last tolerance alone, as a synthetic bout's ends are fixed)
-        take = RepeatedTake(X, fps, truth, (Bout(lo - tol, hi + tol, len(truth) - 1, period),), "")
+    """Per walk and per take of jumps: the cycles the feet give, the repetitions found, and every method's
+    phase-free F1 against the cycle starts (inside each run of cycles), at a quarter of the median cycle
+    (0.1-1/3 s)."""
+    head = ["take", "what repeats", "cycles (feet)", "repetitions found", *[f"{m} F1" for m in METHODS]]
+    rows = ["| " + " | ".join(head) + " |", "|---|---|---:|---:|" + "---:|" * len(METHODS)]
+    takes = [(name, "walk (left foot down)", *gait(name)) for name in WALKS]
+    takes = [(n, what, X, fps, [truth]) for n, what, X, fps, truth in takes]
+    takes += [(name, "forward jumps (both feet down)", *jumps(name)) for name in JUMPS]
+    for name, what, X, fps, runs in takes:
+        period = float(np.median(np.concatenate([np.diff(r) for r in runs])))
         cells = []
         found_reps = 0
         for method in METHODS:
             found, seg = cuts(method, X, fps)
-            inside = found[(found > lo) & (found < hi)]
-            cells.append(f"{evaluate.match(phase_free(inside, take, tol), truth, tol).f1:.3f}")
+            cells.append(f"{_cycles_f1(found, fps, runs, period):.3f}")
             if method == METHODS[0]:
                 found_reps = int((seg.repetitions > 0).sum())
-        rows.append(f"| {name} | {len(truth) - 1} | {found_reps} | " + " | ".join(cells) + " |")
+        cycles = sum(len(r) - 1 for r in runs)
+        rows.append(f"| {name} | {what} | {cycles} | {found_reps} | " + " | ".join(cells) + " |")
     return "\n".join(rows)
 
 

@@ -465,9 +465,11 @@ strict" is strict F1 at 1/3 s.
 
 {built_apart}
 
-**Gait cycles of real walks** (the walks in `tests/data`): the truth is where the left foot comes down
-(forward kinematics of the BVH, `dev/kinematics.py`; the method never sees positions), inside the
-walking part; phase-free F1 at a quarter of the median cycle.
+**Gait cycles of real walks, and real jumps** (the walks and the forward jumps in `tests/data`): the truth
+is where the left foot comes down, and for the jumps where both feet come down within
+{repetitions.TOGETHER} s of each other, a run of jumps going on while the next lands within
+{repetitions.RUN_GAP} s (forward kinematics of the BVH, `dev/kinematics.py`; the method never sees
+positions); scored inside each run of cycles, phase-free, at a quarter of the median cycle.
 
 {walks}
 

@@ -33,10 +33,17 @@ CHANNELS = {**dict.fromkeys(EULER_ORDERS, 3), "QUATERNION": 4, "AXIS_ANGLE": 4}
 
 
 def continuous_quaternions(q: np.ndarray) -> np.ndarray:
-    """Normalise (w, x, y, z) rows and flip ``q_t`` whenever ``q_t . q_{t-1} < 0``.
+    """Normalise (w, x, y, z) rows, flip ``q_t`` whenever ``q_t . q_{t-1} < 0``, and flip the whole track
+    when its mean has ``w < 0``.
 
     ``q`` and ``-q`` are the same rotation; choosing the sign nearest the
     previous frame removes the jumps the double cover would otherwise add.
+    That leaves the track's sign to its first frame, which the source chose
+    (a keyed quaternion, an Euler angle either side of 180 degrees, a
+    matrix's largest component): two takes holding the same poses could get
+    features of opposite sign, and their primitives would not be compared
+    alike across takes (:func:`core.group`).  So the track takes the sign
+    whose mean has ``w >= 0``, the nearer of the two to no turn at all.
     """
     q = np.asarray(q, dtype=np.float64)
     norms = np.linalg.norm(q, axis=1, keepdims=True)
@@ -44,8 +51,10 @@ def continuous_quaternions(q: np.ndarray) -> np.ndarray:
         raise ValueError("quaternion rotation with zero length")
     q = q / norms
     flips = np.einsum("ij,ij->i", q[1:], q[:-1]) < 0
-    parity = np.concatenate(([0], np.cumsum(flips) % 2))
-    return q * np.where(parity == 1, -1.0, 1.0)[:, None]
+    sign = np.where(np.concatenate(([0], np.cumsum(flips) % 2)) == 1, -1.0, 1.0)
+    if float(sign @ q[:, 0]) < 0:
+        sign = -sign
+    return q * sign[:, None]
 
 
 #: a bone turning further than this in one frame is a glitch of the recording, not motion: a pitcher's shoulder,

@@ -6,9 +6,10 @@ import itertools
 
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from mocapseg import core
-from mocapseg.core import kinds, repetitions
+from mocapseg.core import features, kinds, repetitions
 
 FPS = 60.0
 
@@ -99,6 +100,17 @@ def test_kinds_do_not_depend_on_tempo_or_on_the_order_of_the_takes():
         return flat[:, None] == flat[None, :]
 
     np.testing.assert_array_equal(same_pairs(found), same_pairs([shuffled[1], shuffled[2], shuffled[0]]))
+
+
+def test_a_take_keyed_with_every_quaternion_of_the_other_sign_groups_as_the_same_take():
+    # q and -q are one rotation: the sign a source gave its first frame (a keyed quaternion, an Euler angle
+    # either side of 180 degrees) must not make the same movements other kinds in another take
+    turns, _, _ = cycles([[0, 0, 0], [0.9, 0, 0.3], [0.2, 1.0, 0]], 4)
+    q = Rotation.from_rotvec(turns).as_quat()[:, [3, 0, 1, 2]]
+    takes = [features.stack([(sign * q, "QUATERNION")]) for sign in (1, -1)]
+    keyed, other = core.group([(X, core.segment(X, FPS)) for X in takes])
+    assert len(set(keyed.tolist())) >= 3
+    assert keyed.tolist() == other.tolist()
 
 
 def test_no_two_primitives_of_one_kind_are_further_apart_than_the_tolerance():

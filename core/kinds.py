@@ -22,7 +22,7 @@ group in 1.9 s on a busy 2-core machine, 62 MB at the peak (bench/speed.py).
 Up to that many (every take but the longest; a library of a few dozen takes)
 the linkage runs over every path: a leader stands for paths up to a quarter of
 the tolerance from it, and on subject 2's pick-and-place primitives that
-slack alone lowered the ARI against the labels from 0.826 to 0.758.  The paths
+slack alone lowered the ARI against the labels from 0.826 to 0.756.  The paths
 are visited in an order fixed by their values, so the kinds do not depend on
 the order of the takes.
 """
@@ -42,7 +42,7 @@ POINTS = 8
 #: paths closer than this share of the larger one's size are of a kind: the value whose worse labelled
 #: pick-and-place person scores best among those whose worst repeated-work regime (tuning seeds) is within 0.03
 #: of the best one's, and of those the one with the best worst regime (bench/repetitions.py, ``tolerance_table``:
-#: 0.45-0.55 tie on people, 0.5 leads the regimes; 0.6 lifts subject 1 and drops subject 2 to 0.547)
+#: 0.45 and 0.5 tie on people, 0.5 leads the regimes; at 0.55 subject 1 falls to 0.636, at 0.6 subject 2 to 0.547)
 TOLERANCE = 0.5
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1

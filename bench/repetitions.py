@@ -566,8 +566,11 @@ def jumps(name: str) -> tuple[np.ndarray, float, list[np.ndarray]]:
     down together, :data:`TOGETHER`), from the BVH; a cycle runs from one landing to the next."""
     X, fps, height = _take(name, JUMPS[name])
     left, right = (foot_contacts(height[foot], fps) for foot in JUMPS[name])
-    land = [int(min(a, right[np.argmin(np.abs(right - a))])) for a in left
-            if right.size and np.abs(right - a).min() <= TOGETHER * fps]  # fmt: skip
+    land: list[int] = []
+    for a in left.tolist() if right.size else []:
+        b = int(right[np.argmin(np.abs(right - a))])  # the right foot's nearest contact
+        if abs(b - a) <= TOGETHER * fps:
+            land.append(min(a, b))
     runs = np.split(np.array(land, dtype=np.int64), np.flatnonzero(np.diff(land) > RUN_GAP * fps) + 1)
     return X, fps, [r for r in runs if len(r) >= 3]
 

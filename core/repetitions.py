@@ -337,8 +337,8 @@ def _in_phase(before: list[tuple[int, int]], after: list[tuple[int, int]], edges
     kinds part, the pattern is first seen a primitive or two into the cycle.  Its last repetition keeps its
     end."""
     gap = after[0][0] - before[-1][1]
-    if not 0 < gap < after[0][1] - after[0][0] or edges[before[-1][1] + 1 : after[0][0] + 1].max() > max(
-        _inner(before, edges), _inner(after, edges), REST_STRENGTH
+    if not 0 < gap < after[0][1] - after[0][0] or edges[before[-1][1] + 1 : after[0][0] + 1].max() > _seam(
+        before, after, edges
     ):
         return after
     return [(a - gap, b - gap) for a, b in after[:-1]] + [(after[-1][0] - gap, after[-1][1])]
@@ -348,7 +348,7 @@ def _continues(before: list[tuple[int, int]], after: list[tuple[int, int]], Z: n
                edges: np.ndarray) -> bool:  # fmt: skip
     if before[-1][1] != after[0][0]:
         return False
-    if edges[after[0][0]] > max(_inner(before, edges), _inner(after, edges), REST_STRENGTH):
+    if edges[after[0][0]] > _seam(before, after, edges):
         return False
     if not DURATION[0] <= _typical(rows, after) / _typical(rows, before) <= DURATION[1]:
         return False
@@ -357,9 +357,11 @@ def _continues(before: list[tuple[int, int]], after: list[tuple[int, int]], Z: n
     return float(_kinds.apart(P, 1)[0]) <= _kinds.TOLERANCE
 
 
-def _inner(reps: list[tuple[int, int]], edges: np.ndarray) -> float:
-    """The strongest boundary inside a bout (between its first primitive and its end)."""
-    return float(edges[reps[0][0] + 1 : reps[-1][1]].max(initial=0.0))
+def _seam(before: list[tuple[int, int]], after: list[tuple[int, int]], edges: np.ndarray) -> float:
+    """The strongest a boundary between two bouts may be for them to be one work: as strong as any inside
+    either (between its first primitive and its end), or a rest."""
+    inner = (float(edges[reps[0][0] + 1 : reps[-1][1]].max(initial=0.0)) for reps in (before, after))
+    return max(*inner, REST_STRENGTH)
 
 
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,

@@ -50,6 +50,8 @@ FLOOR = 0.1
 EXACT_UP_TO = 2000
 #: leaders gather paths within this share of the tolerance before the linkage
 LEADER_SHARE = 0.25
+#: paths compared with the leaders at a time while gathering
+BLOCK = 256
 
 
 def paths(Y: np.ndarray, segments: Sequence[tuple[int, int]]) -> np.ndarray:
@@ -81,22 +83,46 @@ def _visiting_order(P: np.ndarray) -> np.ndarray:
 
 def _leaders(P: np.ndarray, size: np.ndarray, radius: float, order: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Leaders (indices into ``P``) and each path's leader number: visited in ``order``, a path joins the
-    nearest leader within ``radius`` (a share of the larger of the two sizes), else leads."""
+    nearest leader within ``radius`` (a share of the larger of the two sizes), else leads.
+
+    The paths are compared with the leaders found before them :data:`BLOCK` at a time, and one by one only
+    with the leaders found within their block."""
     leaders: list[int] = []
-    centres = np.empty_like(P)
     owner = np.empty(len(P), dtype=np.int64)
-    for i in order.tolist():
-        if leaders:
-            k = len(leaders)
-            d = _distance(centres[:k], P[i]) / np.maximum(size[leaders], size[i])
-            j = int(np.argmin(d))
-            if d[j] <= radius:
-                owner[i] = j
-                continue
-        owner[i] = len(leaders)
-        centres[len(leaders)] = P[i]
-        leaders.append(i)
+    visit = order.tolist()
+    for start in range(0, len(visit), BLOCK):
+        block = visit[start : start + BLOCK]
+        before = len(leaders)
+        if before:
+            old = np.array(leaders)
+            d = _distances(P[old], P[block]) / np.maximum(size[old][:, None], size[block][None])
+            nearest, gap = d.argmin(axis=0), d.min(axis=0)
+        for n, i in enumerate(block):
+            best, where = (float(gap[n]), int(nearest[n])) if before else (np.inf, -1)
+            if len(leaders) > before:
+                new = np.array(leaders[before:])
+                d_new = _distance(P[new], P[i]) / np.maximum(size[new], size[i])
+                j = int(np.argmin(d_new))
+                if d_new[j] < best:
+                    best, where = float(d_new[j]), before + j
+            if best <= radius:
+                owner[i] = where
+            else:
+                owner[i] = len(leaders)
+                leaders.append(i)
     return np.array(leaders, dtype=np.int64), owner
+
+
+def _distances(A: np.ndarray, B: np.ndarray) -> np.ndarray:
+    """:func:`_distance` between every row of ``A`` and every row of ``B`` (``len(A) x len(B)``), from their
+    products (one matrix product each for the whole paths and their ends, not a difference per pair)."""
+    d = A.shape[1] // POINTS
+
+    def square(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        return np.maximum((a * a).sum(axis=1)[:, None] + (b * b).sum(axis=1)[None] - 2 * a @ b.T, 0.0)
+
+    ends = np.maximum(square(A[:, :d], B[:, :d]), square(A[:, -d:], B[:, -d:]))
+    return np.sqrt(np.maximum(square(A, B), POINTS * ends))
 
 
 def _dissimilarities(P: np.ndarray, size: np.ndarray) -> np.ndarray:

@@ -125,6 +125,26 @@ def test_no_two_primitives_of_one_kind_are_further_apart_than_the_tolerance():
     assert found.tolist() == [found[0], found[1], found[0], found[1]] and found[0] != found[1]
 
 
+def test_leaders_gathered_a_block_at_a_time_are_those_gathered_one_path_at_a_time():
+    # clusters of near-identical paths, more than one block of them, each path joining the nearest leader
+    rng = np.random.default_rng(3)
+    centres = rng.normal(size=(40, kinds.POINTS * 3))
+    n = 3 * kinds.BLOCK + 17
+    P = centres[rng.integers(0, 40, size=n)] + rng.normal(scale=0.05, size=(n, kinds.POINTS * 3))
+    size, order = kinds.scales(P), kinds._visiting_order(P)
+    leaders, owner = kinds._leaders(P, size, 0.1, order)
+    want_leaders, want_owner = [], np.empty(len(P), dtype=np.int64)
+    for i in order.tolist():
+        d = [kinds._distance(P[j], P[i]) / max(size[j], size[i]) for j in want_leaders]
+        if d and min(d) <= 0.1:
+            want_owner[i] = int(np.argmin(d))
+        else:
+            want_owner[i] = len(want_leaders)
+            want_leaders.append(i)
+    assert 40 <= len(want_leaders) < len(P) // 2  # many paths join a leader, in every block
+    assert leaders.tolist() == want_leaders and owner.tolist() == want_owner.tolist()
+
+
 def test_primitives_that_end_far_apart_are_not_of_a_kind_however_close_their_ways():
     # one path, and the same path bending away over its last moments (moving the box on the table and moving
     # the hand down to rest: one start, most of the way alike, two ends): 0.2 of the size apart on average

@@ -424,9 +424,10 @@ def phase_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     return "\n".join(rows)
 
 
-def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.45, 0.5, 0.55, 0.6)) -> str:
-    """How the kinds' tolerance was chosen: each value's ARI per person and its worst phase-free F1 over the
-    repeated-work tuning seeds."""
+def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.45, 0.5, 0.55)) -> str:
+    """How the kinds' two tolerances were chosen: each value's ARI per person with it as the library's
+    (``core.kinds.LIBRARY_TOLERANCE``, what ``core.group`` uses), and its worst phase-free F1 over the
+    repeated-work tuning seeds with it as a take's own (``core.kinds.TOLERANCE``)."""
     takes = tuning_takes()
     recordings = labels.load()
     feats = [labels.rotation_features(r.markers) for r in recordings]
@@ -435,12 +436,35 @@ def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.45, 0.5, 0.55, 0.6
     rows = ["| tolerance | " + " | ".join(head) + " | worst regime (tuning seeds) |",
             "|---:|" + "---:|" * (len(head) + 1)]  # fmt: skip
     for value in values:
-        with constants(core.kinds, TOLERANCE=value):
+        with constants(core.kinds, LIBRARY_TOLERANCE=value):
             got = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx]) for idx in people.values()]
+        with constants(core.kinds, TOLERANCE=value):
             worst = min(score(METHODS[0], t)["free"] for t in takes.values())
         ari = [g["all"][0] for g in got] + [g["six"][0] for g in got]
-        mark = " (shipped)" if value == core.kinds.TOLERANCE else ""
+        shipped = [name for name, v in (("library", core.kinds.LIBRARY_TOLERANCE), ("a take", core.kinds.TOLERANCE))
+                   if v == value]  # fmt: skip
+        mark = f" (shipped: {', '.join(shipped)})" if shipped else ""
         rows.append(f"| {value:g}{mark} | " + " | ".join(f"{a:.3f}" for a in ari) + f" | {worst:.3f} |")
+    return "\n".join(rows)
+
+
+def detail_table(values: tuple[float, ...] = (0.8, 0.9, 0.95, 0.99, 1.0)) -> str:
+    """How much of each take kinds across takes are read in (``core.pca.DETAIL_VARIANCE``): each share's ARI
+    per person, over every labelled segment and over the six movements, beside the k-means baseline in the
+    same space (a take's own cuts and kinds never depend on it)."""
+    recordings = labels.load()
+    feats = [labels.rotation_features(r.markers) for r in recordings]
+    people = labels.people(recordings)
+    head = [f"ARI {p}" for p in people] + [f"{p}, six movements" for p in people]
+    head += [f"k-means {p}, six" for p in people]
+    rows = ["| detail | " + " | ".join(head) + " |", "|---:|" + "---:|" * len(head)]
+    for value in values:
+        with constants(core.pca, DETAIL_VARIANCE=value):
+            got = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx]) for idx in people.values()]
+        ari = [g["all"][0] for g in got] + [g["six"][0] for g in got] + [g["six"][1] for g in got]
+        mark = " (shipped)" if value == core.pca.DETAIL_VARIANCE else ""
+        name = "the take's own share" if value == core.Settings().variance else f"{value:g}"
+        rows.append(f"| {name}{mark} | " + " | ".join(f"{a:.3f}" for a in ari) + " |")
     return "\n".join(rows)
 
 
@@ -707,7 +731,7 @@ def kinds_scores(recordings: list, features: list[np.ndarray]) -> dict[str, tupl
     segs = _people_segments(recordings, [core.segment(X, labels.FPS) for X in features])
     found = core.group(list(zip(features, segs, strict=True)))
     # the baseline: each labelled segment's start pose, end pose and direction in the same shared space
-    spaces = core.kinds.shared_space([(s.trajectory, s.basis) for s in segs], segs[0].settings.variance)
+    spaces = core.kinds.shared_space([(s.detail, s.basis) for s in segs], segs[0].settings.variance)
     truth, ours, points = [], [], []
     for rec, seg, k, Y in zip(recordings, segs, found, spaces, strict=True):
         for j, i in enumerate(_named(rec, seg)):
@@ -751,6 +775,7 @@ if __name__ == "__main__":
     print(synthetic_table())
     print(phase_table())
     print(tolerance_table())
+    print(detail_table())
     print(window_table())
     print(anchored_table())
     print(fast_table())

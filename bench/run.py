@@ -331,6 +331,7 @@ def main() -> None:
     task = repetitions.task_table()
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
+    kinds_detail = repetitions.detail_table()
     phases = repetitions.phase_table()
     windows = repetitions.window_table()
     anchored = repetitions.anchored_table()
@@ -488,9 +489,17 @@ alone, `idle` left out, as an unseen person's six labels are scored.
 
 {kinds_text}
 
-How the kinds' tolerance was chosen (ARI per person, worst regime phase-free F1 on the tuning seeds):
+How the kinds' two tolerances were chosen: ARI per person with the value as the library's
+(`core.kinds.LIBRARY_TOLERANCE`, what `core.group` uses), and the worst regime's phase-free F1 on the
+tuning seeds with it as a take's own (`core.kinds.TOLERANCE`, what a take's repetitions are read from):
 
 {kinds_tuning}
+
+How much of each take kinds across takes are read in (`core.pca.DETAIL_VARIANCE`: the take's filtered
+poses on the fewest principal components reaching that share, then one space for all takes at the takes'
+own 80 %), at the shipped tolerance; a take's own cuts and kinds never depend on it:
+
+{kinds_detail}
 
 ## Real takes without labels
 

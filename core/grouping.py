@@ -15,10 +15,11 @@ def group(takes: Sequence[tuple[np.ndarray, Segmentation]], tolerance: float | N
     """One array of kinds per take, for the segments of each ``(features, segmentation)``, consistent across
     all of them: the same reach in two takes gets the same kind.
 
-    The takes' trajectories (each filtered and about its own mean pose, as its segmentation made it) are put
-    in one principal-component space fitted to all of them, so their paths are comparable; the takes must
+    The takes' details (each filtered and about its own mean pose, as its segmentation made it, on nearly
+    every component: :data:`core.pca.DETAIL_VARIANCE`) are put in one principal-component space fitted to
+    all of them at the takes' variance share, so their paths are comparable; the takes must
     share their feature columns (one skeleton, one representation).  The number of kinds is chosen by the
-    tolerance (:data:`core.kinds.TOLERANCE`); the result does not depend on the order of the takes."""
+    tolerance (:data:`core.kinds.LIBRARY_TOLERANCE`); the result does not depend on the order of the takes."""
     if not takes:
         return []
     for i, (X, seg) in enumerate(takes):
@@ -28,8 +29,7 @@ def group(takes: Sequence[tuple[np.ndarray, Segmentation]], tolerance: float | N
                 f"take {i}: features of shape {X.shape} for a segmentation of {seg.frames} frames x "
                 f"{seg.basis.shape[1]} columns: give each take's segmentation with the features it was made from"
             )
-    parts = [(seg.trajectory.T @ seg.trajectory, seg.basis, kinds.paths(seg.trajectory, seg.segments))
-             for _, seg in takes]  # fmt: skip
+    parts = [(seg.detail.T @ seg.detail, seg.basis, kinds.paths(seg.detail, seg.segments)) for _, seg in takes]
     return group_paths(parts, takes[0][1].settings.variance, tolerance)
 
 
@@ -49,5 +49,5 @@ def shared_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], var
 
 def group_shared(shared: Sequence[np.ndarray], tolerance: float | None = None) -> list[np.ndarray]:
     """One array of kinds per take, from its paths in one shared space (:func:`shared_paths`)."""
-    found = kinds.cluster(np.vstack(shared), tolerance)
+    found = kinds.cluster(np.vstack(shared), kinds.LIBRARY_TOLERANCE if tolerance is None else tolerance)
     return np.split(found, np.cumsum([len(p) for p in shared])[:-1])

@@ -15,14 +15,23 @@ path's size (how far it travels from its start), joins them below
 small changes of amplitude stay one kind, and a small stroke is told from
 another small stroke as well as a large reach from another.
 
+Across takes (:func:`core.group`) the paths are read in each take's detail,
+nearly every principal component of it (:data:`core.pca.DETAIL_VARIANCE`),
+put into one space for all the takes: what tells two movements apart may lie
+in components one take's own share drops, as the other takes move there
+(on pick-and-place, subject 2's six movements: ARI 0.828 in the takes' own
+components, 0.967 in their detail).  Their tolerance is its own
+(:data:`LIBRARY_TOLERANCE`), chosen on people, where a take's is chosen on
+repeated work.
+
 Complete linkage is quadratic, so above :data:`EXACT_UP_TO` paths, near-identical
 ones (repeated work holds many) are first gathered into leaders a quarter of
-the tolerance apart, and the linkage runs over the leaders: 10,000 primitives
-group in 1.9 s on a busy 2-core machine, 62 MB at the peak (bench/speed.py).
-Up to that many (every take but the longest; a library of a few dozen takes)
-the linkage runs over every path: a leader stands for paths up to a quarter of
-the tolerance from it, and on subject 2's pick-and-place primitives that
-slack alone lowered the ARI against the labels from 0.826 to 0.756.  The paths
+the tolerance apart, and the linkage runs over the leaders (bench/speed.py:
+10,000 primitives in seconds, under 100 MB).  Up to that many (every take but
+the longest; a library of a few dozen takes) the linkage runs over every
+path, as a leader stands for paths up to a quarter of the tolerance from it
+(in the takes' own components that slack had lowered subject 2's ARI from
+0.826 to 0.756; in their detail it changes neither person's).  The paths
 are visited in an order fixed by their values, so the kinds do not depend on
 the order of the takes.
 """
@@ -44,6 +53,12 @@ POINTS = 8
 #: of the best one's, and of those the one with the best worst regime (bench/repetitions.py, ``tolerance_table``:
 #: 0.45 and 0.5 tie on people, 0.5 leads the regimes; at 0.55 subject 1 falls to 0.636, at 0.6 subject 2 to 0.547)
 TOLERANCE = 0.5
+#: the same across takes (:func:`core.group`), where kinds are read in each take's detail
+#: (:data:`core.pca.DETAIL_VARIANCE`): the middle of the values where both labelled pick-and-place people score
+#: their best (0.4-0.475: subject 1 0.783, subject 2 0.967 over the six movements), nearest its lower edge, as
+#: at 0.5 both fall (0.674 and 0.797) and below 0.4 only subject 1 does, a little (0.765 at 0.375); chosen on
+#: one person alone it gives the other its best (bench/repetitions.py, ``tolerance_table``)
+LIBRARY_TOLERANCE = 0.4
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1
 #: complete linkage over every path up to this many (0.1 s for 2,000 on a 2-core machine); over leaders above

@@ -13,6 +13,12 @@ import numpy as np
 #: 0.917); 0.35 leads the six tuning seeds (0.921 against 0.911) and trails on the twelve (0.900 against 0.922);
 #: 0.15 scores 0.892; lower shares add components that hold a fast bout's noise and fill the dips between loops
 FAST_SHARE = 0.25
+#: the take's detail (what kinds across takes are read in) keeps the fewest components reaching this share:
+#: what tells two movements apart may lie in components this take's own variance share drops, as other takes
+#: move there.  On pick-and-place, 0.9 and 0.95 give both people their best (subject 2 0.828 -> 0.967 over
+#: the six movements, subject 1 0.783 as before); 0.99 gives subject 1 0.765 (bench/repetitions.py,
+#: ``detail_table``)
+DETAIL_VARIANCE = 0.95
 
 
 @dataclass(frozen=True)
@@ -24,12 +30,16 @@ class Reduction:
     explained: float
     #: the components kept (components x dims): ``Z`` is the centred rows times its transpose
     axes: np.ndarray | None = None
+    #: the centred rows on the components reaching :data:`DETAIL_VARIANCE` and those of ``Z``
+    detail: np.ndarray | None = None
+    #: the detail's components (components x dims)
+    detail_axes: np.ndarray | None = None
 
 
 def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None) -> Reduction:
     """Project centred rows onto the fewest components explaining >= ``variance``, and, for each rhythm
     ``fast`` marks (per row, its number from 1; 0: none), onto those that carry what moves in it too
-    (:data:`FAST_SHARE`).
+    (:data:`FAST_SHARE`); and onto those reaching :data:`DETAIL_VARIANCE` (the detail).
 
     The components come from the SVD of the centred scatter matrix
     (dims x dims), which gives the same components and variances as the SVD
@@ -43,7 +53,8 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
     _, power, Vt = np.linalg.svd(centred.T @ centred, hermitian=True)
     total = power.sum()
     if total <= 1e-300:
-        return Reduction(np.zeros((X.shape[0], 1)), 1, 1.0, np.zeros((1, X.shape[1])))
+        flat, none = np.zeros((X.shape[0], 1)), np.zeros((1, X.shape[1]))
+        return Reduction(flat, 1, 1.0, none, flat, none)
     k, _ = kept(power, variance)
     chosen = list(range(k))
     if fast is not None:
@@ -61,9 +72,12 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
                 if j not in chosen:
                     chosen.append(j)
         chosen.sort()
-    axes = Vt[chosen]
-    # as components x frames (BLAS's fastest layout for this product), then rows made contiguous for HCC
-    return Reduction(np.ascontiguousarray((axes @ centred.T).T), len(chosen), float(power[chosen].sum() / total), axes)
+    detailed = sorted(set(range(kept(power, DETAIL_VARIANCE)[0])) | set(chosen))
+    # one product for both, as components x frames (BLAS's fastest layout for it)
+    detail = (Vt[detailed] @ centred.T).T
+    Z = np.ascontiguousarray(detail[:, [detailed.index(j) for j in chosen]])  # rows contiguous for HCC
+    share = float(power[chosen].sum() / total)
+    return Reduction(Z, len(chosen), share, Vt[chosen], detail, Vt[detailed])
 
 
 def kept(power: np.ndarray, variance: float) -> tuple[int, float]:

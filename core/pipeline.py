@@ -45,7 +45,10 @@ class Segmentation:
     #: the highest low-pass cutoff used (Hz): ``settings.cutoff_hz``, or for HCC+ where a window of the take
     #: has a faster rhythm, :data:`core.tempo.TEMPO_FACTOR` x its tempo (:func:`core.tempo.cutoffs`)
     cutoff_hz: float = 0.0
-    #: the principal components the trajectory is in (components x feature columns), for kinds across takes
+    #: the filtered rows about their mean pose on nearly every principal component (frames x components, see
+    #: :data:`core.pca.DETAIL_VARIANCE`): what kinds across takes are read in
+    detail: np.ndarray | None = field(default=None, repr=False)
+    #: the components the detail is in (components x feature columns)
     basis: np.ndarray | None = field(default=None, repr=False)
     #: the kinds :func:`core.group` gave this take's primitives, with the primitive boundaries they were given
     #: for: used in place of the take's own kinds while the primitives are those
@@ -251,8 +254,8 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     filtered, cutoff = tempo.filtered(columns, fps, settings, row_cutoffs)
     t1 = time.perf_counter()
     reduction = reduce(filtered, settings.variance, tempo.rhythms(row_cutoffs, settings.cutoff_hz))
-    basis = np.zeros((reduction.components, X.shape[1]))
-    basis[:, moving if moving.size else [0]] = reduction.axes
+    basis = np.zeros((reduction.detail.shape[1], X.shape[1]))
+    basis[:, moving if moving.size else [0]] = reduction.detail_axes
     t2 = time.perf_counter()
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
@@ -269,5 +272,6 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
         timings={"lowpass": t1 - t0, "pca": t2 - t1, settings.method: t3 - t2, "kinds": t4 - t3, "total": t4 - start},
         trajectory=reduction.Z,
         levels=levels,
+        detail=reduction.detail,
         basis=basis,
     )

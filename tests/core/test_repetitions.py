@@ -102,6 +102,35 @@ def test_kinds_do_not_depend_on_tempo_or_on_the_order_of_the_takes():
     np.testing.assert_array_equal(same_pairs(found), same_pairs([shuffled[1], shuffled[2], shuffled[0]]))
 
 
+def reaches(moves, lead: int = 45, frames: int = 40, seed: int = 0) -> np.ndarray:
+    """Minimum-jerk reaches out to each pose of ``moves`` and back to the origin, resting ``lead`` frames
+    between them (0.75 s: a pause)."""
+    rng = np.random.default_rng(seed)
+    s = np.linspace(0, 1, frames, endpoint=False)
+    tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+    rest = np.zeros((lead, len(moves[0])))
+    parts = [rest]
+    for pose in np.asarray(moves, dtype=float):
+        parts += [tau * pose, pose + tau * -pose, rest]
+    X = np.concatenate(parts)
+    return X + rng.normal(scale=1e-4, size=X.shape)
+
+
+def test_reaches_a_take_s_own_components_cannot_tell_apart_are_two_kinds_across_takes():
+    # one take reaches forward, and forward and a little up, the other straight up: the first take's own
+    # principal components (80 %) keep one axis, where its two reaches look alike, though the library's
+    # components (fitted to both takes) hold both directions
+    ahead, above = [1.0, 0.0, 0.0], [1.0, 0.0, 0.6]
+    X, up = reaches([ahead, above] * 4), reaches([[0.0, 0.0, 1.0]] * 8, seed=1)
+    seg = core.segment(X, FPS)
+    assert seg.components == 1
+    found, _ = core.group([(X, seg), (up, core.segment(up, FPS))])
+    out = [j for j, (s, e) in enumerate(seg.segments) if X[e, 0] - X[s, 0] > 0.5]
+    assert len(out) == 8
+    kinds_out = found[out].tolist()
+    assert len(set(kinds_out[0::2])) == 1 and len(set(kinds_out[1::2])) == 1 and kinds_out[0] != kinds_out[1]
+
+
 def test_a_take_keyed_with_every_quaternion_of_the_other_sign_groups_as_the_same_take():
     # q and -q are one rotation: the sign a source gave its first frame (a keyed quaternion, an Euler angle
     # either side of 180 degrees) must not make the same movements other kinds in another take

@@ -48,10 +48,9 @@ from .pca import kept
 
 #: moments each primitive's path is sampled at
 POINTS = 8
-#: paths closer than this share of the larger one's size are of a kind: the value whose worse labelled
-#: pick-and-place person scores best among those whose worst repeated-work regime (tuning seeds) is within 0.03
-#: of the best one's, and of those the one with the best worst regime (bench/repetitions.py, ``tolerance_table``:
-#: 0.45 and 0.5 tie on people, 0.5 leads the regimes; at 0.55 subject 1 falls to 0.636, at 0.6 subject 2 to 0.547)
+#: paths of one take closer than this share of the larger one's size are of a kind: the value with the best
+#: worst repeated-work regime on the tuning seeds, what a take's kinds are for (its repetitions;
+#: bench/repetitions.py, ``tolerance_table``: 0.923, against 0.917 at 0.35 and 0.4, 0.915 at 0.45, 0.901 at 0.55)
 TOLERANCE = 0.5
 #: the same across takes (:func:`core.group`), where kinds are read in each take's detail
 #: (:data:`core.pca.DETAIL_VARIANCE`): the middle of the values where both labelled pick-and-place people score

@@ -151,10 +151,10 @@ def take(job: dict, mocapseg) -> dict:
     }
     if job.get("library"):  # what the parent groups every take of the run by (core.grouping.group_paths)
         kinds = importlib.import_module(f"{mocapseg.__name__}.core.kinds")
-        Z = seg.detail
+        detail = seg.detail
         summary["library"] = {
-            "scatter": (Z.T @ Z).tolist(), "basis": seg.basis.tolist(),
-            "paths": kinds.paths(Z, seg.segments).tolist(), "variance": seg.settings.variance,
+            "scatter": (detail.T @ detail).tolist(), "basis": seg.basis.tolist(),
+            "paths": kinds.paths(detail, seg.segments).tolist(), "variance": seg.settings.variance,
         }  # fmt: skip
     if job["plots"]:
         try:

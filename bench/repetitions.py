@@ -429,15 +429,13 @@ def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.45, 0.5, 0.55)) ->
     (``core.kinds.LIBRARY_TOLERANCE``, what ``core.group`` uses), and its worst phase-free F1 over the
     repeated-work tuning seeds with it as a take's own (``core.kinds.TOLERANCE``)."""
     takes = tuning_takes()
-    recordings = labels.load()
-    feats = [labels.rotation_features(r.markers) for r in recordings]
-    people = labels.people(recordings)
+    people = labels.people(_labelled()[0])
     head = [f"ARI {p}" for p in people] + [f"ARI {p}, six movements" for p in people]
     rows = ["| tolerance | " + " | ".join(head) + " | worst regime (tuning seeds) |",
             "|---:|" + "---:|" * (len(head) + 1)]  # fmt: skip
     for value in values:
         with constants(core.kinds, LIBRARY_TOLERANCE=value):
-            got = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx]) for idx in people.values()]
+            got = _per_person()
         with constants(core.kinds, TOLERANCE=value):
             worst = min(score(METHODS[0], t)["free"] for t in takes.values())
         ari = [g["all"][0] for g in got] + [g["six"][0] for g in got]
@@ -452,15 +450,13 @@ def detail_table(values: tuple[float, ...] = (0.8, 0.9, 0.95, 0.99, 1.0)) -> str
     """How much of each take kinds across takes are read in (``core.pca.DETAIL_VARIANCE``): each share's ARI
     per person, over every labelled segment and over the six movements, beside the k-means baseline in the
     same space (a take's own cuts and kinds never depend on it)."""
-    recordings = labels.load()
-    feats = [labels.rotation_features(r.markers) for r in recordings]
-    people = labels.people(recordings)
+    people = labels.people(_labelled()[0])
     head = [f"ARI {p}" for p in people] + [f"{p}, six movements" for p in people]
     head += [f"k-means {p}, six" for p in people]
     rows = ["| detail | " + " | ".join(head) + " |", "|---:|" + "---:|" * len(head)]
     for value in values:
         with constants(core.pca, DETAIL_VARIANCE=value):
-            got = [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx]) for idx in people.values()]
+            got = _per_person()
         ari = [g["all"][0] for g in got] + [g["six"][0] for g in got] + [g["six"][1] for g in got]
         mark = " (shipped)" if value == core.pca.DETAIL_VARIANCE else ""
         name = "the take's own share" if value == core.Settings().variance else f"{value:g}"
@@ -750,11 +746,24 @@ def kinds_scores(recordings: list, features: list[np.ndarray]) -> dict[str, tupl
     return out
 
 
+@functools.cache
+def _labelled() -> tuple[list, list[np.ndarray]]:
+    """The pick-and-place recordings and their rotation-like features, read once for every kinds table."""
+    recordings = labels.load()
+    return recordings, [labels.rotation_features(r.markers) for r in recordings]
+
+
+def _per_person() -> list[dict[str, tuple[float, float, int, int]]]:
+    """:func:`kinds_scores` of each person's recordings, with the constants as they stand."""
+    recordings, feats = _labelled()
+    people = labels.people(recordings).values()
+    return [kinds_scores([recordings[i] for i in idx], [feats[i] for i in idx]) for idx in people]
+
+
 def kinds_table() -> str:
     """ARI per person and over both people, on the rotation-like features: over every labelled segment, and
     over the six movements alone (``idle`` left out)."""
-    recordings = labels.load()
-    feats = [labels.rotation_features(r.markers) for r in recordings]
+    recordings, feats = _labelled()
     rows = ["| takes | kinds found | ARI (core.group) | ARI (k-means, true k) | six movements: kinds found | "
             "ARI (core.group) | ARI (k-means, k = 6) |", "|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
     groups = {**labels.people(recordings), "both people": list(range(len(recordings)))}

@@ -28,11 +28,10 @@ class Reduction:
     Z: np.ndarray
     components: int
     explained: float
-    #: the components kept (components x dims): ``Z`` is the centred rows times its transpose
-    axes: np.ndarray | None = None
-    #: the centred rows on the components reaching :data:`DETAIL_VARIANCE` and those of ``Z``
+    #: the centred rows on the components reaching :data:`DETAIL_VARIANCE` and those of ``Z`` (``Z`` is some of
+    #: its columns)
     detail: np.ndarray | None = None
-    #: the detail's components (components x dims)
+    #: the detail's components (components x dims): the detail is the centred rows times its transpose
     detail_axes: np.ndarray | None = None
 
 
@@ -54,7 +53,7 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
     total = power.sum()
     if total <= 1e-300:
         flat, none = np.zeros((X.shape[0], 1)), np.zeros((1, X.shape[1]))
-        return Reduction(flat, 1, 1.0, none, flat, none)
+        return Reduction(flat, 1, 1.0, flat, none)
     k, _ = kept(power, variance)
     chosen = list(range(k))
     if fast is not None:
@@ -77,7 +76,7 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
     detail = (Vt[detailed] @ centred.T).T
     Z = np.ascontiguousarray(detail[:, [detailed.index(j) for j in chosen]])  # rows contiguous for HCC
     share = float(power[chosen].sum() / total)
-    return Reduction(Z, len(chosen), share, Vt[chosen], detail, Vt[detailed])
+    return Reduction(Z, len(chosen), share, detail, Vt[detailed])
 
 
 def kept(power: np.ndarray, variance: float) -> tuple[int, float]:

@@ -14,6 +14,12 @@ from mocapseg.core import features, kinds, repetitions
 FPS = 60.0
 
 
+def minimum_jerk(frames: int) -> np.ndarray:
+    """The share of the way a minimum-jerk movement has gone at each of its ``frames`` (frames x 1), from 0."""
+    s = np.linspace(0, 1, frames, endpoint=False)
+    return (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+
+
 def cycles(poses, count: int, frames: int = 40, tempo=None, lead: int = 45, seed: int = 0):
     """``count`` repetitions of minimum-jerk movements through ``poses`` and back to the first, each movement
     ``frames`` long times its repetition's ``tempo``; resting ``lead`` frames at both ends (0.75 s: a pause).
@@ -26,9 +32,7 @@ def cycles(poses, count: int, frames: int = 40, tempo=None, lead: int = 45, seed
         starts.append(t)
         for p0, p1 in itertools.pairwise([*poses, poses[0]]):
             n = round(frames * tempo[k])
-            s = np.linspace(0, 1, n, endpoint=False)
-            tau = 10 * s**3 - 15 * s**4 + 6 * s**5
-            parts.append(p0 + tau[:, None] * (p1 - p0))
+            parts.append(p0 + minimum_jerk(n) * (p1 - p0))
             t += n
     parts.append(np.repeat(poses[:1], lead, axis=0))
     X = np.concatenate(parts)
@@ -106,8 +110,7 @@ def reaches(moves, lead: int = 45, frames: int = 40, seed: int = 0) -> np.ndarra
     """Minimum-jerk reaches out to each pose of ``moves`` and back to the origin, resting ``lead`` frames
     between them (0.75 s: a pause)."""
     rng = np.random.default_rng(seed)
-    s = np.linspace(0, 1, frames, endpoint=False)
-    tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+    tau = minimum_jerk(frames)
     rest = np.zeros((lead, len(moves[0])))
     parts = [rest]
     for pose in np.asarray(moves, dtype=float):
@@ -316,8 +319,7 @@ def sawing(strokes: list[int], frames: list[int], seed: int):
     parts, starts, t = [np.repeat(reach[None], 45, axis=0)], [], 45
     for r, n in zip(strokes, frames, strict=True):
         starts.append(t)
-        s = np.linspace(0, 1, n, endpoint=False)
-        tau = (10 * s**3 - 15 * s**4 + 6 * s**5)[:, None]
+        tau = minimum_jerk(n)
         for a, b in [(reach, stroke), *[(stroke, far), (far, stroke)] * r, (stroke, reach)]:
             parts.append(a + tau * (b - a))
             t += n

@@ -312,6 +312,8 @@ def up_to_date(take: Take, paths: dict[str, Path], options: dict, version: str) 
     if not all(complete(p) for p in paths.values()):
         return False
     data = json.loads(paths["json"].read_text())
+    if "columns" not in data.get("library", {"columns": None}):  # an earlier library record, without its skeleton
+        return False
     return data.get("input") == take.record and data.get("options") == options and data.get("version") == version
 
 
@@ -480,9 +482,11 @@ def repetitions_of(data: dict) -> dict:
     return {"level": level, "repetitions": data.get("repetition_count", ""), "loops": loops}
 
 
-def write_library(out: Path, names: list[str], core) -> Path | None:
+def write_library(out: Path, names: list[str], core) -> tuple[Path, int] | None:
     """``library.json``: one set of kinds for the segments of every take of the run (``--library``), with
-    per kind how many segments, in which takes, and a representative one (nearest the kind's mean path)."""
+    per kind how many segments, in which takes, and a representative one (nearest the kind's mean path).
+    Takes of other skeletons (other bones) get kinds of their own (``core.grouping.by_skeleton``), listed
+    under ``skeletons``.  Returns the file and how many skeletons it holds."""
     import numpy as np
 
     grouping = importlib.import_module(f"{core.__name__}.grouping")
@@ -498,16 +502,13 @@ def write_library(out: Path, names: list[str], core) -> Path | None:
         return None
     parts = [(np.array(d["library"]["scatter"]), np.array(d["library"]["basis"]),
               np.array(d["library"]["paths"]).reshape(len(d["segments"]), -1)) for _, d in takes]  # fmt: skip
-    try:
-        shared = grouping.shared_paths(parts, takes[0][1]["library"]["variance"])
-    except ValueError as exc:
-        print(f"mocapseg_batch: --library: {exc}", file=sys.stderr, flush=True)
-        return None
-    found = grouping.group_shared(shared)
+    columns = [[tuple(c) for c in d["library"]["columns"]] for _, d in takes]  # each column's bone and channel
+    found, shared, skeleton = grouping.by_skeleton(parts, columns, takes[0][1]["library"]["variance"])
     members: dict[int, list[tuple[str, int, np.ndarray, list[int]]]] = {}
     for (name, data), kinds, P in zip(takes, found, shared, strict=True):
         for j, k in enumerate(kinds.tolist()):
             members.setdefault(k, []).append((name, j, P[j], data["segments"][j]))
+    of_kind = {int(k): s for kinds, s in zip(found, skeleton, strict=True) for k in kinds.tolist()}
     per_kind = []
     for k in sorted(members):
         group = members[k]
@@ -516,12 +517,17 @@ def write_library(out: Path, names: list[str], core) -> Path | None:
         where: dict[str, list[int]] = {}
         for n, i, *_ in group:
             where.setdefault(n, []).append(i)
-        per_kind.append({"kind": k, "count": len(group), "takes": where,
+        per_kind.append({"kind": k, "count": len(group), "takes": where, "skeleton": of_kind[k],
                          "representative": {"take": name, "segment": j, "frames": frames}})  # fmt: skip
+    skeletons = []
+    for s in sorted(set(skeleton)):
+        held = [i for i, x in enumerate(skeleton) if x == s]
+        bones = dict.fromkeys(bone for bone, _ in min(tuple(columns[i]) for i in held))  # the order it is read in
+        skeletons.append({"takes": sorted(takes[i][0] for i in held), "bones": list(bones)})
     library = {"takes": {name: kinds.tolist() for (name, _), kinds in zip(takes, found, strict=True)},
-               "kinds": per_kind}  # fmt: skip
+               "kinds": per_kind, "skeletons": skeletons}  # fmt: skip
     atomic_write(out / LIBRARY_JSON, json.dumps(library, indent=2))
-    return out / LIBRARY_JSON
+    return out / LIBRARY_JSON, len(skeletons)
 
 
 def write_summary(out: Path, rows: dict[str, dict]) -> None:
@@ -630,7 +636,9 @@ def run(args: argparse.Namespace, mocapseg) -> int:
         done_takes = [t.name for t in takes if rows.get(t.name, {}).get("status") in ("ok", "skipped")]
         library = write_library(out, done_takes, core)
         if library:
-            print(f"mocapseg_batch: kinds of {len(done_takes)} takes in {library}", flush=True)
+            path, skeletons = library
+            apart = f" ({skeletons} skeletons, each with kinds of its own)" if skeletons > 1 else ""
+            print(f"mocapseg_batch: kinds of {len(done_takes)} takes{apart} in {path}", flush=True)
     bad = sum(r["status"] == "failed" for r in rows.values())
     seconds = time.perf_counter() - start
     if stop:

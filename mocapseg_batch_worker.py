@@ -110,6 +110,9 @@ def take(job: dict, mocapseg) -> dict:
         seg = api.segment(obj, core.Settings(**job["settings"]), fps=rate, scene=scene, **reading)
     except api.ActionError as exc:
         raise TakeError(str(exc)) from None
+    if job.get("library"):  # each feature column's bone and channel, read before Split can change the action
+        pose_features = importlib.import_module(f"{mocapseg.__name__}.mocapseg_addon.pose_features")
+        columns = pose_features.columns(obj, representation=seg.settings.representation, **reading)
     api.write_markers(scene, seg, output["marker_prefix"])
     made = []
     if job["split"]:
@@ -155,6 +158,7 @@ def take(job: dict, mocapseg) -> dict:
         summary["library"] = {
             "scatter": (detail.T @ detail).tolist(), "basis": seg.basis.tolist(),
             "paths": kinds.paths(detail, seg.segments).tolist(), "variance": seg.settings.variance,
+            "columns": [list(c) for c in columns],  # each feature column's bone and channel: its skeleton
         }  # fmt: skip
     if job["plots"]:
         try:

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Hashable, Sequence
 
 import numpy as np
 
@@ -51,3 +51,40 @@ def group_shared(shared: Sequence[np.ndarray], tolerance: float | None = None) -
     """One array of kinds per take, from its paths in one shared space (:func:`shared_paths`)."""
     found = kinds.cluster(np.vstack(shared), kinds.LIBRARY_TOLERANCE if tolerance is None else tolerance)
     return np.split(found, np.cumsum([len(p) for p in shared])[:-1])
+
+
+def by_skeleton(
+    parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
+    columns: Sequence[Sequence[Hashable]],
+    variance: float,
+    tolerance: float | None = None,
+) -> tuple[list[np.ndarray], list[np.ndarray], list[int]]:
+    """:func:`group_paths` for the takes of several skeletons (a batch over a folder): ``columns`` labels each
+    take's feature columns (a bone and a channel).  Takes holding the same labels, in any order, are one
+    skeleton and share one set of kinds; takes of two skeletons never share a kind, as their columns hold
+    other rotations.  Returns per take its kinds (numbered on from one skeleton to the next), its paths in its
+    skeleton's shared space, and its skeleton's number.  Skeletons come in the order of their sorted labels
+    and each is read in the order of its takes' smallest labelling, so nothing depends on the order of the
+    takes."""
+    labels = [tuple(c) for c in columns]
+    members: dict[tuple, list[int]] = {}
+    for i, c in enumerate(labels):
+        members.setdefault(tuple(sorted(c)), []).append(i)
+    out: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * len(parts)
+    shared: list[np.ndarray] = [np.empty((0, 0))] * len(parts)
+    skeleton = [0] * len(parts)
+    offset = 0
+    for number, key in enumerate(sorted(members)):
+        takes = members[key]
+        order = min(labels[i] for i in takes)
+        aligned = []
+        for i in takes:  # each take's components over the columns in ``order``
+            inner, basis, P = parts[i]
+            where = {c: j for j, c in enumerate(labels[i])}
+            aligned.append((inner, basis if labels[i] == order else basis[:, [where[c] for c in order]], P))
+        paths = shared_paths(aligned, variance)
+        found = group_shared(paths, tolerance)
+        for i, k, p in zip(takes, found, paths, strict=True):
+            out[i], shared[i], skeleton[i] = k + offset, p, number
+        offset += 1 + max((int(k.max()) for k in found if len(k)), default=-1)
+    return out, shared, skeleton

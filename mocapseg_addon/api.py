@@ -116,7 +116,8 @@ def group(
     **overrides: object,
 ) -> list[core.Segmentation]:
     """Segment every armature of ``objs`` and give their primitives one set of kinds (:func:`core.group`):
-    the same reach in two takes gets the same kind.  The armatures must share their bones (one skeleton).
+    the same reach in two takes gets the same kind.  The armatures must read the same bones (one skeleton; in
+    any order): another skeleton is refused, as its columns hold other rotations.
 
     At the repetition level the repetitions are then found from those kinds.
     """
@@ -126,12 +127,18 @@ def group(
         raise ActionError(str(exc)) from None
     if not objs:
         raise ActionError("no armatures to group")
+    read = [drain(pose_features.read_steps(obj, bones=bones, representation=settings.representation,
+                                           include_root_location=include_root_location)) for obj in objs]  # fmt: skip
+    first = read[0].columns
+    rate = fps or scene_fps(scene or bpy.context.scene)
     takes = []
-    for obj in objs:
-        take = drain(pose_features.read_steps(obj, bones=bones, representation=settings.representation,
-                                              include_root_location=include_root_location))  # fmt: skip
-        takes.append((take.features, _segment_take(take, fps or scene_fps(scene or bpy.context.scene),
-                                                   settings.replace(level="primitive"), 0.0)))  # fmt: skip
+    for obj, take in zip(objs, read, strict=True):
+        if set(take.columns) != set(first):
+            raise ActionError(f"these takes cannot be grouped: {_other_skeleton(objs[0], first, obj, take.columns)}")
+        where = {column: i for i, column in enumerate(take.columns)}
+        features = take.features[:, [where[c] for c in first]] if take.columns != first else take.features
+        take = dataclasses.replace(take, features=features, columns=first)
+        takes.append((take.features, _segment_take(take, rate, settings.replace(level="primitive"), 0.0)))
     try:
         found = core.group(takes)
     except ValueError as exc:
@@ -140,6 +147,21 @@ def group(
     for (_, seg), kinds in zip(takes, found, strict=True):
         out.append(seg.with_kinds(kinds).at(level=settings.level))
     return out
+
+
+def _other_skeleton(a: bpy.types.Object, mine: tuple, b: bpy.types.Object, theirs: tuple) -> str:
+    """What tells two armatures' columns apart: the bones (or, with the same bones, the channels) only one reads."""
+
+    def only(x: tuple, y: tuple) -> str:
+        names = list(dict.fromkeys(bone for bone, _ in x if bone not in {bone for bone, _ in y}))
+        if not names:
+            names = [f"{bone} {channel}" for bone, channel in x if (bone, channel) not in set(y)]
+        shown = ", ".join(repr(n) for n in names[:3])
+        return (shown + (f" and {len(names) - 3} more" if len(names) > 3 else "")) if names else "nothing"
+
+    return (f"'{a.name}' reads {only(mine, theirs)} that '{b.name}' does not, and '{b.name}' reads "
+            f"{only(theirs, mine)} that '{a.name}' does not: group the takes of one skeleton, or read only the "
+            "bones they share (Bones: Selected)")  # fmt: skip
 
 
 def clear_markers(scene: bpy.types.Scene, obj: bpy.types.Object | None = None) -> int:

@@ -21,15 +21,19 @@ ROTATION_PATHS = {
     "AXIS_ANGLE": ("rotation_axis_angle", 4),
 }
 _BONE_PATH = re.compile(r'^pose\.bones\["((?:[^"\\]|\\.)*)"\]\.(\w+)$')
+#: what a bone's feature columns hold, per representation (``core.features.bone_features``)
+CHANNELS = {"quaternion": ("w", "x", "y", "z"), "euler": ("x", "y", "z")}
 
 
 @dataclass(frozen=True)
 class Take:
-    """What was read: feature rows, the frames they stand for, and where they came from."""
+    """What was read: feature rows, the frames they stand for, and where they came from (the bones read, and
+    each feature column's bone and channel: what two takes must share to be compared, :func:`columns`)."""
 
     features: np.ndarray
     first_frame: int
     bones: tuple[str, ...]
+    columns: tuple[tuple[str, str], ...]
 
 
 def _unescape(name: str) -> str:
@@ -165,6 +169,20 @@ def _plan(obj: bpy.types.Object, bones: str, include_root_location: bool) -> _Pl
     return _Plan(action, used, np.arange(first, last + 1), root)
 
 
+def _labels(plan: _Plan, representation: str) -> tuple[tuple[str, str], ...]:
+    out = [(pb.name, channel) for pb, *_ in plan.used for channel in CHANNELS[representation]]
+    if plan.root is not None:
+        out += [(plan.root[0].name, f"location {axis}") for axis in "xyz"]
+    return tuple(out)
+
+
+def columns(obj: bpy.types.Object, *, bones: str = "ALL", representation: str = "quaternion",
+            include_root_location: bool = False) -> tuple[tuple[str, str], ...]:  # fmt: skip
+    """Each feature column's bone and channel, as :func:`read` would give them, without sampling a curve: takes
+    of one skeleton hold the same columns (in any order), and only they can share kinds (``api.group``)."""
+    return _labels(_plan(obj, bones, include_root_location), representation)
+
+
 def no_rotation_curves(obj: bpy.types.Object) -> str:
     """Why ``obj``'s action gives no rotation curves: none for its bones, or it plays another object's slot."""
     action = obj.animation_data.action
@@ -189,14 +207,14 @@ def read_steps(
     """:func:`read` one bone per step: yields ``(bones read, bones to read)``, returns the :class:`Take`."""
     plan = _plan(obj, bones, include_root_location)
     action, used, frames = plan.action, plan.used, plan.frames
-    columns, names = [], []
+    blocks, names = [], []
     for done, (pb, mode, path, count, channels) in enumerate(used):
         yield done, len(used)
         values = _columns(channels, frames, getattr(pb, path), count)
         if not np.all(np.isfinite(values)):
             raise ActionError(f"bone '{pb.name}' has NaN or infinite keys in '{action.name}'")
         try:
-            columns.append(core_features.bone_features(values, mode, representation))
+            blocks.append(core_features.bone_features(values, mode, representation))
         except ValueError as exc:
             raise ActionError(f"bone '{pb.name}': {exc}") from None
         names.append(pb.name)
@@ -205,8 +223,8 @@ def read_steps(
         loc = _columns(channels, frames, root.location, 3)
         if not np.all(np.isfinite(loc)):
             raise ActionError(f"bone '{root.name}' has NaN or infinite location keys")
-        columns.append(loc)
-    return Take(np.hstack(columns), int(frames[0]), tuple(names))
+        blocks.append(loc)
+    return Take(np.hstack(blocks), int(frames[0]), tuple(names), _labels(plan, representation))
 
 
 class _Checksum:

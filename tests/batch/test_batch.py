@@ -15,7 +15,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from testdata import BVH_FILES, DATA
+from testdata import BVH_FILES, DATA, with_legs_swapped
 
 ROOT = Path(__file__).resolve().parents[2]
 SCRIPT = ROOT / "mocapseg_batch.py"
@@ -386,9 +386,12 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
     takes.mkdir()
     for name in ("12_01", "131_01", "131_02"):
         shutil.copy(DATA / f"{name}.bvh", takes / f"{name}.bvh")
+    # the walk again, from a file listing the right leg before the left: the same bones in another order
+    (takes / "12_01_legs.bvh").write_text(with_legs_swapped((DATA / "12_01.bvh").read_text()))
     out = tmp_path / "out"
     proc = run_module("--jobs", "2", "--level", "repetition", "--library", "--out", str(out), str(takes))
     assert proc.returncode == 0, proc.stderr
+    assert "(2 skeletons, each with kinds of its own)" in proc.stdout
     walk = strict(out / "12_01.json")
     assert walk["level"] == "repetition"
     n = len(walk["segments"])
@@ -398,7 +401,16 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
     assert int(table["12_01"]["repetitions"]) == sum(1 for r in walk["repetitions"] if r) >= 2
     assert int(table["12_01"]["loops"]) == sum(1 for r, loop in zip(walk["repetitions"], walk["loops"]) if r and loop)
     library = strict(out / "library.json")
-    assert set(library["takes"]) == {"12_01", "131_01", "131_02"}
+    assert set(library["takes"]) == {"12_01", "12_01_legs", "131_01", "131_02"}
+    # the CMU walks of two conversions name their bones otherwise (LeftUpLeg, LeftHip): two skeletons, whose
+    # kinds are apart; bones read in another order are one skeleton, and the same take gets the same kinds
+    skeletons = {tuple(s["takes"]): s["bones"] for s in library["skeletons"]}
+    assert set(skeletons) == {("12_01", "12_01_legs"), ("131_01", "131_02")}
+    assert "LeftUpLeg" in skeletons["12_01", "12_01_legs"] and "LeftHip" in skeletons["131_01", "131_02"]
+    assert library["takes"]["12_01_legs"] == library["takes"]["12_01"]
+    assert not set(library["takes"]["12_01"]) & set(library["takes"]["131_01"] + library["takes"]["131_02"])
+    for kind in library["kinds"]:
+        assert set(kind["takes"]) <= set(library["skeletons"][kind["skeleton"]]["takes"])
     sizes = {name: len(strict(out / f"{name}.json")["segments"]) for name in library["takes"]}
     assert {k: len(v) for k, v in library["takes"].items()} == sizes
     assert sum(k["count"] for k in library["kinds"]) == sum(sizes.values())
@@ -406,3 +418,12 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
         rep = kind["representative"]
         assert library["takes"][rep["take"]][rep["segment"]] == kind["kind"]
         assert sum(len(v) for v in kind["takes"].values()) == kind["count"]
+    # a take whose library record an earlier version wrote, without its bones, is made again, the others kept
+    old = strict(out / "131_01.json")
+    del old["library"]["columns"]
+    (out / "131_01.json").write_text(json.dumps(old))
+    proc = run_module("--jobs", "2", "--level", "repetition", "--library", "--out", str(out), str(takes))
+    assert proc.returncode == 0, proc.stderr
+    assert {k: r["status"] for k, r in rows(out).items()} == {"12_01": "skipped", "12_01_legs": "skipped",
+                                                              "131_01": "ok", "131_02": "skipped"}  # fmt: skip
+    assert strict(out / "library.json")["takes"] == library["takes"]

@@ -10,6 +10,7 @@ import pytest
 from test_extension import reference_features, scene_fps
 
 from blender_helpers import count_reads, import_bvh, markers
+from testdata import DATA, with_legs_swapped
 
 
 def test_cut_at_repetitions_comes_from_the_cache_and_names_kinds_and_repetitions(ext, fresh, monkeypatch) -> None:
@@ -68,23 +69,32 @@ def test_a_loop_splits_into_a_cyclic_action_that_is_the_source_and_does_not_jump
         assert np.linalg.norm(raw[-1] - raw[0]) <= 8 * np.linalg.norm(np.diff(raw, axis=0), axis=1).mean()
 
 
-def test_group_takes_gives_the_takes_one_set_of_kinds_and_refuses_another_skeleton(ext, fresh) -> None:
+def test_group_takes_gives_one_skeleton_one_set_of_kinds_and_refuses_another(ext, fresh, tmp_path) -> None:
     first = import_bvh("12_01.bvh")
     second = import_bvh("12_01.bvh")  # the same walk imported again: another armature, another action
-    for obj in (first, second):
+    # and once more from a file listing the right leg before the left: the same bones, made in another order
+    swapped = tmp_path / "12_01_swapped.bvh"
+    swapped.write_text(with_legs_swapped((DATA / "12_01.bvh").read_text()))
+    third = import_bvh(str(swapped))
+    assert [b.name for b in third.data.bones][1:3] == ["RHipJoint", "RightUpLeg"]
+    for obj in (first, second, third):
         obj.select_set(True)
     assert bpy.ops.mocapseg.group_takes() == {"FINISHED"}
     records = fresh["mocapseg_marker_records"]
-    assert {r["armature"].name for r in records} == {first.name, second.name}
-    names = [sorted((r["frame"], r["name"]) for r in records if r["armature"] == o) for o in (first, second)]
-    assert names[0] == names[1] and all(re.fullmatch(r"prim_\d{3}_k\d+", n) for _, n in names[0])
+    assert {r["armature"].name for r in records} == {first.name, second.name, third.name}
+    names = [sorted((r["frame"], r["name"]) for r in records if r["armature"] == o) for o in (first, second, third)]
+    assert names[0] == names[1] == names[2] and all(re.fullmatch(r"prim_\d{3}_k\d+", n) for _, n in names[0])
     alone = ext.core.segment(reference_features(ext, first)[0], scene_fps(fresh))
     assert len(names[0]) == alone.boundaries.size
-    # another skeleton cannot share the kinds: refused, and the markers stay as they were
-    other = import_bvh("10_01.bvh")
-    for obj in (first, second, other):
-        obj.select_set(True)
+    # another skeleton cannot share the kinds: refused, and the markers stay as they were; as many columns
+    # do not make one skeleton (CMU 01_01 names two finger bones otherwise)
     before = markers(fresh)
-    with pytest.raises(RuntimeError, match="cannot be grouped"):
-        bpy.ops.mocapseg.group_takes()
-    assert markers(fresh) == before
+    for name, bones in (("01_01.bvh", ["LeftHandIndex1", "LFingers"]), ("10_01.bvh", ["hip"])):
+        other = import_bvh(name)
+        for obj in (first, second, other):
+            obj.select_set(True)
+        with pytest.raises(RuntimeError, match="cannot be grouped") as refused:
+            bpy.ops.mocapseg.group_takes()
+        assert all(f"'{bone}'" in str(refused.value) for bone in bones), str(refused.value)
+        assert markers(fresh) == before
+        bpy.data.objects.remove(other)

@@ -202,6 +202,35 @@ def test_group_refuses_takes_of_different_skeletons_with_a_clear_message():
     assert core.group([]) == []
 
 
+def test_takes_of_other_bones_get_kinds_of_their_own_and_bones_in_another_order_are_one_skeleton():
+    # a batch over a folder: three takes of one skeleton, one of them with its columns in another order, and
+    # a take of another skeleton with as many columns (another naming of the joints)
+    slow, _, _ = cycles(TRIANGLE, 4, frames=40)
+    fast, _, _ = cycles(TRIANGLE, 6, frames=28)
+    other, _, _ = cycles([[0, 0, 0, 0], [0, 0, 1, 1], [1, 1, 0, 0]], 3, frames=35)
+    names = [("hip", "w"), ("hip", "x"), ("knee", "w"), ("knee", "x")]
+    order = [2, 3, 0, 1]  # the knee's columns first
+    takes = [slow, fast[:, order], other, slow]
+    columns = [names, [names[j] for j in order], names, [("Hips", c) for c in "wxyz"]]
+    segs = [core.segment(X, FPS) for X in takes]
+    parts = [(s.detail.T @ s.detail, s.basis, kinds.paths(s.detail, s.segments)) for s in segs]
+    found, shared, skeleton = core.grouping.by_skeleton(parts, columns, segs[0].settings.variance)
+    # the reordered take is grouped as if its columns were in the others' order (its skeleton's kinds are
+    # numbered on from the other skeleton's)
+    want = core.group([(X, s) for X, s in zip([slow, fast, other], [segs[0], core.segment(fast, FPS), segs[2]])])
+    offset = min(int(k.min()) for k in found[:3])
+    assert [(k - offset).tolist() for k in found[:3]] == [k.tolist() for k in want]
+    # the same movements under other bones' names share no kind with them, and come as a skeleton of their own
+    assert skeleton[:3] == [skeleton[0]] * 3 and skeleton[3] != skeleton[0]
+    assert not set(found[3].tolist()) & set(np.concatenate(found[:3]).tolist())
+    assert [len(p) for p in shared] == [len(s.segments) for s in segs]
+    # and nothing depends on the order of the takes
+    back = [3, 2, 1, 0]
+    again, _, numbers = core.grouping.by_skeleton([parts[i] for i in back], [columns[i] for i in back],
+                                                  segs[0].settings.variance)  # fmt: skip
+    assert [k.tolist() for k in again[::-1]] == [k.tolist() for k in found] and numbers[::-1] == skeleton
+
+
 def test_a_cycle_that_comes_back_is_a_loop_and_one_that_drifts_is_not():
     t = np.linspace(0, 2 * np.pi, 121)
     circle = np.column_stack([np.cos(t), np.sin(t), 0 * t])

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from test_extension import reference_features, scene_fps
 
-from blender_helpers import count_reads, import_bvh, markers
+from blender_helpers import count_reads, import_bvh, markers, select_owner
 from testdata import DATA, with_legs_swapped
 
 
@@ -98,3 +98,15 @@ def test_group_takes_gives_one_skeleton_one_set_of_kinds_and_refuses_another(ext
         assert all(f"'{bone}'" in str(refused.value) for bone in bones), str(refused.value)
         assert markers(fresh) == before
         bpy.data.objects.remove(other)
+    # what the message offers: reading only the bones the two share groups them
+    other = import_bvh("01_01.bvh")
+    for obj in bpy.context.selected_objects:
+        obj.select_set(False)
+    shared = {pb.name for pb in first.pose.bones} & {pb.name for pb in other.pose.bones}
+    for obj in (first, other):
+        for pb in obj.pose.bones:
+            select_owner(pb).select = pb.name in shared
+        obj.select_set(True)
+    fresh.mocapseg.bones = "SELECTED"
+    assert bpy.ops.mocapseg.group_takes() == {"FINISHED"}
+    assert {r["armature"].name for r in fresh["mocapseg_marker_records"]} >= {first.name, other.name}

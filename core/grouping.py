@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections import Counter
 from collections.abc import Hashable, Sequence
 
 import numpy as np
@@ -31,6 +32,17 @@ def group(takes: Sequence[tuple[np.ndarray, Segmentation]], tolerance: float | N
             )
     parts = [(seg.detail.T @ seg.detail, seg.basis, kinds.paths(seg.detail, seg.segments)) for _, seg in takes]
     return group_paths(parts, takes[0][1].settings.variance, tolerance)
+
+
+def grouped(segmentations: Sequence[Segmentation], found: Sequence[np.ndarray], level: str) -> list[Segmentation]:
+    """Each segmentation with its primitives' kinds from :func:`group`, at ``level``; at the repetition level
+    one pattern of primitive kinds is one kind of segment in every take (numbered by how many segments of all
+    the takes hold it, then by the pattern), so a repetition's kind says the same in each take of a library.
+    A take's own patterns are numbered in the order they come instead."""
+    repeated = [s.with_kinds(k).at(level="repetition") for s, k in zip(segmentations, found, strict=True)]
+    held = Counter(s.patterns[k] for s in repeated for k in s.kinds.tolist())
+    table = tuple(sorted(held, key=lambda h: (-held[h], h)))
+    return [s.with_kinds(k, table).at(level=level) for s, k in zip(segmentations, found, strict=True)]
 
 
 def group_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], variance: float,

@@ -51,12 +51,16 @@ class Segmentation:
     #: the components the detail is in (components x feature columns)
     basis: np.ndarray | None = field(default=None, repr=False)
     #: the kinds :func:`core.group` gave this take's primitives, with the primitive boundaries they were given
-    #: for: used in place of the take's own kinds while the primitives are those
-    grouped: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False)
+    #: for, and the patterns of kinds numbered across the takes grouped (:func:`core.grouping.grouped`): used in
+    #: place of the take's own kinds while the primitives are those
+    grouped: tuple[np.ndarray, np.ndarray, tuple[tuple[int, ...], ...]] | None = field(default=None, repr=False)
     #: per segment: its kind (segments that look alike share one; at the repetition level, segments holding
     #: the same sequence of primitive kinds, every repetition of a bout the sequence most of them hold), see
     #: :mod:`core.kinds`
     kinds: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
+    #: at the repetition level, the primitive kinds each kind of segment holds, by its number; empty at the
+    #: primitive level
+    patterns: tuple[tuple[int, ...], ...] = ()
     #: per segment: the bout of repetitions it is (or, at the primitive level, lies in) part of; -1: none
     bouts: np.ndarray = field(default_factory=lambda: np.full(1, -1))
     #: per segment: the number (from 1) of the repetition it is or lies in, within its bout; 0: none
@@ -118,8 +122,10 @@ class Segmentation:
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
-    def with_kinds(self, kinds_of_primitives: np.ndarray) -> Segmentation:
-        """This take with its primitives' kinds given (by :func:`core.group`), its repetitions found from them.
+    def with_kinds(self, kinds_of_primitives: np.ndarray, patterns: tuple[tuple[int, ...], ...] = ()) -> Segmentation:
+        """This take with its primitives' kinds given (by :func:`core.group`), its repetitions found from them,
+        and at the repetition level the kinds of ``patterns`` numbered as there (the takes of a library alike,
+        :func:`core.grouping.grouped`).
 
         The kinds hold while the primitives stay the same (another level, the same granularity); a
         granularity that cuts other primitives gives the take its own kinds again."""
@@ -127,7 +133,7 @@ class Segmentation:
         given = np.asarray(kinds_of_primitives, dtype=np.int64)
         if given.shape != (len(prims.segments),):
             raise ValueError(f"{given.size} kinds for {len(prims.segments)} primitives")
-        grouped = (prims.boundaries.copy(), given)
+        grouped = (prims.boundaries.copy(), given, tuple(patterns))
         return dataclasses.replace(self, grouped=grouped).at(level=self.level)
 
 
@@ -203,9 +209,10 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
 
 
 def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray,
-               grouped: tuple[np.ndarray, np.ndarray] | None = None) -> dict[str, np.ndarray]:  # fmt: skip
-    """The boundaries, strengths, kinds, bouts, repetition numbers and loops of a take at ``level``, from its
-    primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those primitives)."""
+               grouped: tuple[np.ndarray, np.ndarray, tuple] | None = None) -> dict[str, Any]:  # fmt: skip
+    """The boundaries, strengths, kinds (and their patterns), bouts, repetition numbers and loops of a take at
+    ``level``, from its primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those
+    primitives, with patterns numbered across takes)."""
     prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
     paths = kinds.paths(Z, prims)
     same = grouped is not None and np.array_equal(grouped[0], rows)
@@ -214,7 +221,7 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
     if level == "primitive":
         spread = {k: np.repeat(v, found.count) for k, v in
                   (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip
-        return {"boundaries": rows, "strengths": strengths, "kinds": kind, **spread}
+        return {"boundaries": rows, "strengths": strengths, "kinds": kind, "patterns": (), **spread}
     held = [tuple(kind[f : f + c].tolist()) for f, c in zip(found.first.tolist(), found.count.tolist(), strict=True)]
     # a bout's repetitions are one kind, the pattern most of them hold: a primitive whose kind flickers
     # (a stroke a little longer than the rest) does not make its repetition another kind of repetition
@@ -223,12 +230,14 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
         common = Counter(held[i] for i in mine).most_common(1)[0][0]  # ties: the one that comes first
         for i in mine:
             held[i] = common
-    patterns: dict[tuple[int, ...], int] = {}
+    # numbered in the order they come, after those numbered across the takes of a library
+    patterns = {h: i for i, h in enumerate(grouped[2] if same else ())}
     pattern = np.array([patterns.setdefault(h, len(patterns)) for h in held], dtype=np.int64)
     return {
         "boundaries": found.boundaries,
         "strengths": strengths[np.searchsorted(rows, found.boundaries)],
         "kinds": pattern,
+        "patterns": tuple(patterns),
         "bouts": found.bouts,
         "repetitions": found.numbers,
         "loops": found.loops,

@@ -143,10 +143,7 @@ def group(
         found = core.group(takes)
     except ValueError as exc:
         raise ActionError(f"these takes cannot be grouped: {exc}") from None
-    out = []
-    for (_, seg), kinds in zip(takes, found, strict=True):
-        out.append(seg.with_kinds(kinds).at(level=settings.level))
-    return out
+    return core.grouping.grouped([seg for _, seg in takes], found, settings.level)
 
 
 def _other_skeleton(a: bpy.types.Object, mine: tuple, b: bpy.types.Object, theirs: tuple) -> str:

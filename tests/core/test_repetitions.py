@@ -202,6 +202,28 @@ def test_group_refuses_takes_of_different_skeletons_with_a_clear_message():
     assert core.group([]) == []
 
 
+def test_a_pattern_of_kinds_is_one_kind_of_repetition_in_every_take_grouped():
+    # two takes doing the same two rhythms in the other order: numbered as they come, each take would call
+    # its first rhythm's repetitions kind 1; grouped, one rhythm is one kind in both, at either level switched to
+    first, second = [[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[0, 0, 0], [0, 0, 1], [0, 1, 1]]
+    a = [cycles(first, 5)[0], cycles(second, 5, seed=1)[0]]
+    b = [cycles(second, 4, seed=3)[0], cycles(first, 6, seed=2)[0]]
+    takes = [np.concatenate(a), np.concatenate(b)]
+    segs = [core.segment(X, FPS) for X in takes]
+    found = core.group(list(zip(takes, segs, strict=True)))
+    own = [s.with_kinds(k).at(level="repetition") for s, k in zip(segs, found, strict=True)]
+    assert own[0].kinds[1] == own[1].kinds[1] and own[0].patterns[1] != own[1].patterns[1]  # the trap
+
+    def rhythms(r: core.Segmentation) -> list[int]:  # the kind of each bout's repetitions, in take order
+        return [int(r.kinds[np.flatnonzero(r.bouts == b)[0]]) for b in sorted(set(r.bouts.tolist()) - {-1})]
+
+    library = core.grouping.grouped(segs, found, "repetition")
+    assert [r.repetitions.max() for r in library] == [5, 6]
+    assert rhythms(library[0]) == rhythms(library[1])[::-1] and len(set(rhythms(library[0]))) == 2
+    switched = [r.at(level="repetition") for r in core.grouping.grouped(segs, found, "primitive")]
+    assert [r.kinds.tolist() for r in switched] == [r.kinds.tolist() for r in library]
+
+
 def test_takes_of_other_bones_get_kinds_of_their_own_and_bones_in_another_order_are_one_skeleton():
     # a batch over a folder: three takes of one skeleton, one of them with its columns in another order, and
     # a take of another skeleton with as many columns (another naming of the joints)

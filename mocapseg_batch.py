@@ -312,8 +312,8 @@ def up_to_date(take: Take, paths: dict[str, Path], options: dict, version: str) 
     if not all(complete(p) for p in paths.values()):
         return False
     data = json.loads(paths["json"].read_text())
-    if "columns" not in data.get("library", {"columns": None}):  # an earlier library record, without its skeleton
-        return False
+    if not {"columns", "centre"} <= set(data.get("library", {"columns": None, "centre": None})):
+        return False  # a library record of an earlier version, without its skeleton or where it lies
     return data.get("input") == take.record and data.get("options") == options and data.get("version") == version
 
 
@@ -501,7 +501,8 @@ def write_library(out: Path, names: list[str], core) -> tuple[Path, int] | None:
     if not takes:
         return None
     parts = [(np.array(d["library"]["scatter"]), np.array(d["library"]["basis"]),
-              np.array(d["library"]["paths"]).reshape(len(d["segments"]), -1)) for _, d in takes]  # fmt: skip
+              np.array(d["library"]["paths"]).reshape(len(d["segments"]), -1), np.array(d["library"]["centre"]))
+             for _, d in takes]  # fmt: skip
     columns = [[tuple(c) for c in d["library"]["columns"]] for _, d in takes]  # each column's bone and channel
     found, shared, skeleton = grouping.by_skeleton(parts, columns, takes[0][1]["library"]["variance"])
     members: dict[int, list[tuple[str, int, np.ndarray, list[int]]]] = {}

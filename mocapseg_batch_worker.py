@@ -158,6 +158,7 @@ def take(job: dict, mocapseg) -> dict:
         summary["library"] = {
             "scatter": (detail.T @ detail).tolist(), "basis": seg.basis.tolist(),
             "paths": kinds.paths(detail, seg.segments).tolist(), "variance": seg.settings.variance,
+            "centre": seg.centre.tolist(),  # the mean pose the detail is about: where the take lies
             "columns": [list(c) for c in columns],  # each feature column's bone and channel: its skeleton
         }  # fmt: skip
     if job["plots"]:

@@ -424,7 +424,7 @@ def phase_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     return "\n".join(rows)
 
 
-def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.45, 0.5, 0.55)) -> str:
+def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.42, 0.44, 0.46, 0.47, 0.5)) -> str:
     """How the kinds' two tolerances were chosen: each value's ARI per person with it as the library's
     (``core.kinds.LIBRARY_TOLERANCE``, what ``core.group`` uses), and its worst phase-free F1 over the
     repeated-work tuning seeds with it as a take's own (``core.kinds.TOLERANCE``)."""
@@ -727,7 +727,7 @@ def kinds_scores(recordings: list, features: list[np.ndarray]) -> dict[str, tupl
     segs = _people_segments(recordings, [core.segment(X, labels.FPS) for X in features])
     found = core.group(list(zip(features, segs, strict=True)))
     # the baseline: each labelled segment's start pose, end pose and direction in the same shared space
-    spaces = core.kinds.shared_space([(s.detail, s.basis) for s in segs], segs[0].settings.variance)
+    spaces = core.kinds.shared_space([(s.detail, s.basis, s.centre) for s in segs], segs[0].settings.variance)
     truth, ours, points = [], [], []
     for rec, seg, k, Y in zip(recordings, segs, found, spaces, strict=True):
         for j, i in enumerate(_named(rec, seg)):

@@ -11,14 +11,18 @@ from . import kinds
 from .checks import as_trajectory
 from .pipeline import Segmentation
 
+#: what grouping needs of a take: its detail's scatter (``Z.T @ Z``), the detail's components, its segments'
+#: paths in the detail (:func:`core.kinds.paths`) and its mean pose (``Segmentation.centre``)
+Part = tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]
+
 
 def group(takes: Sequence[tuple[np.ndarray, Segmentation]], tolerance: float | None = None) -> list[np.ndarray]:
     """One array of kinds per take, for the segments of each ``(features, segmentation)``, consistent across
     all of them: the same reach in two takes gets the same kind.
 
-    The takes' details (each filtered and about its own mean pose, as its segmentation made it, on nearly
-    every component: :data:`core.pca.DETAIL_VARIANCE`) are put in one principal-component space fitted to
-    all of them at the takes' variance share, so their paths are comparable; the takes must
+    The takes' details (each filtered, as its segmentation made it, on nearly every component:
+    :data:`core.pca.DETAIL_VARIANCE`) are put in one principal-component space fitted to all of them at the
+    takes' variance share, each where its mean pose lies, so their paths are comparable; the takes must
     share their feature columns (one skeleton, one representation).  The number of kinds is chosen by the
     tolerance (:data:`core.kinds.LIBRARY_TOLERANCE`); the result does not depend on the order of the takes."""
     if not takes:
@@ -30,8 +34,12 @@ def group(takes: Sequence[tuple[np.ndarray, Segmentation]], tolerance: float | N
                 f"take {i}: features of shape {X.shape} for a segmentation of {seg.frames} frames x "
                 f"{seg.basis.shape[1]} columns: give each take's segmentation with the features it was made from"
             )
-    parts = [(seg.detail.T @ seg.detail, seg.basis, kinds.paths(seg.detail, seg.segments)) for _, seg in takes]
-    return group_paths(parts, takes[0][1].settings.variance, tolerance)
+    return group_paths([part(seg) for _, seg in takes], takes[0][1].settings.variance, tolerance)
+
+
+def part(seg: Segmentation) -> Part:
+    """What :func:`group_paths` needs of a take, from its segmentation."""
+    return seg.detail.T @ seg.detail, seg.basis, kinds.paths(seg.detail, seg.segments), seg.centre
 
 
 def grouped(segmentations: Sequence[Segmentation], found: Sequence[np.ndarray], level: str) -> list[Segmentation]:
@@ -45,28 +53,30 @@ def grouped(segmentations: Sequence[Segmentation], found: Sequence[np.ndarray], 
     return [s.with_kinds(k, table).at(level=level) for s, k in zip(segmentations, found, strict=True)]
 
 
-def group_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], variance: float,
-                tolerance: float | None = None) -> list[np.ndarray]:  # fmt: skip
-    """:func:`group` from what each take keeps of itself: its scatter (``Z.T @ Z``), its components and its
-    segments' paths in its own space (:func:`core.kinds.paths`), so a batch can group takes it segmented
-    one by one, elsewhere."""
+def group_paths(parts: Sequence[Part], variance: float, tolerance: float | None = None) -> list[np.ndarray]:
+    """:func:`group` from what each take keeps of itself (:data:`Part`, :func:`part`), so a batch can group
+    takes it segmented one by one, elsewhere."""
     return group_shared(shared_paths(parts, variance), tolerance)
 
 
-def shared_paths(parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
-    """Each take's segments' paths (``parts`` as :func:`group_paths` takes them) in one space fitted to all."""
-    axes = kinds.shared_axes([(inner, basis) for inner, basis, _ in parts], variance)
-    return [kinds.in_axes(np.asarray(P, dtype=float), basis, axes) for _, basis, P in parts]
+def shared_paths(parts: Sequence[Part], variance: float) -> list[np.ndarray]:
+    """Each take's segments' paths (``parts`` as :func:`group_paths` takes them) in one space fitted to all,
+    each where its take's mean pose lies (about the takes' mean): the same movement in a take that holds
+    other work too lies where it lies in a take of it alone."""
+    axes = kinds.shared_axes([(inner, basis) for inner, basis, *_ in parts], variance)
+    middle = np.mean([centre for *_, centre in parts], axis=0)
+    return [kinds.in_axes(np.asarray(P, dtype=float), basis, axes, centre - middle) for _, basis, P, centre in parts]
 
 
 def group_shared(shared: Sequence[np.ndarray], tolerance: float | None = None) -> list[np.ndarray]:
     """One array of kinds per take, from its paths in one shared space (:func:`shared_paths`)."""
-    found = kinds.cluster(np.vstack(shared), kinds.LIBRARY_TOLERANCE if tolerance is None else tolerance)
+    takes = np.repeat(np.arange(len(shared)), [len(p) for p in shared])
+    found = kinds.cluster(np.vstack(shared), kinds.LIBRARY_TOLERANCE if tolerance is None else tolerance, takes)
     return np.split(found, np.cumsum([len(p) for p in shared])[:-1])
 
 
 def by_skeleton(
-    parts: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]],
+    parts: Sequence[Part],
     columns: Sequence[Sequence[Hashable]],
     variance: float,
     tolerance: float | None = None,
@@ -90,10 +100,10 @@ def by_skeleton(
         takes = members[key]
         order = min(labels[i] for i in takes)
         aligned = []
-        for i in takes:  # each take's components over the columns in ``order``
-            inner, basis, P = parts[i]
-            where = {c: j for j, c in enumerate(labels[i])}
-            aligned.append((inner, basis if labels[i] == order else basis[:, [where[c] for c in order]], P))
+        for i in takes:  # each take's components and mean pose over the columns in ``order``
+            inner, basis, P, centre = parts[i]
+            at = [{c: j for j, c in enumerate(labels[i])}[c] for c in order] if labels[i] != order else slice(None)
+            aligned.append((inner, basis[:, at], P, np.asarray(centre)[at]))
         paths = shared_paths(aligned, variance)
         found = group_shared(paths, tolerance)
         for i, k, p in zip(takes, found, paths, strict=True):

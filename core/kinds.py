@@ -22,7 +22,12 @@ in components one take's own share drops, as the other takes move there
 (on pick-and-place, subject 2's six movements: ARI 0.828 in the takes' own
 components, 0.967 in their detail).  Their tolerance is its own
 (:data:`LIBRARY_TOLERANCE`), chosen on people, where a take's is chosen on
-repeated work.
+repeated work.  And a movement can part by take alone, a person's posture
+drifting between recordings, where complete linkage, which keeps a take's
+own movements apart, cannot join it: two kinds that never meet in one take
+join when their paths lie within the tolerance on average, as average
+linkage joins (on pick-and-place, subject 1's six movements: 0.783 -> 0.853,
+both people 0.703 -> 0.897; subject 2 0.967 as before).
 
 Complete linkage is quadratic, so above :data:`EXACT_UP_TO` paths, near-identical
 ones (repeated work holds many) are first gathered into leaders a quarter of
@@ -53,11 +58,12 @@ POINTS = 8
 #: bench/repetitions.py, ``tolerance_table``: 0.923, against 0.917 at 0.35 and 0.4, 0.915 at 0.45, 0.901 at 0.55)
 TOLERANCE = 0.5
 #: the same across takes (:func:`core.group`), where kinds are read in each take's detail
-#: (:data:`core.pca.DETAIL_VARIANCE`): the middle of the values where both labelled pick-and-place people score
-#: their best (0.4-0.475: subject 1 0.783, subject 2 0.967 over the six movements), nearest its lower edge, as
-#: at 0.5 both fall (0.674 and 0.797) and below 0.4 only subject 1 does, a little (0.765 at 0.375); chosen on
-#: one person alone it gives the other its best (bench/repetitions.py, ``tolerance_table``)
-LIBRARY_TOLERANCE = 0.4
+#: (:data:`core.pca.DETAIL_VARIANCE`) and kinds that never meet in one take join within it on average: the middle
+#: of the values where both labelled pick-and-place people score their best or near it (0.4-0.46: subject 1
+#: 0.856-0.895, subject 2 0.967 over the six movements), as from 0.47 both fall (0.719 and 0.797) and below 0.4
+#: subject 1 does (0.724 at 0.35); subject 1 alone picks 0.44-0.46, where subject 2 scores its best, and subject 2
+#: alone scores the same anywhere in 0.3-0.46 (bench/repetitions.py, ``tolerance_table``)
+LIBRARY_TOLERANCE = 0.44
 #: a path's size counts as at least this share of the take's median size: holds are alike by where they are
 FLOOR = 0.1
 #: complete linkage over every path up to this many (0.1 s for 2,000 on a 2-core machine); over leaders above
@@ -152,9 +158,12 @@ def _dissimilarities(P: np.ndarray, size: np.ndarray) -> np.ndarray:
     return out
 
 
-def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
+def cluster(P: np.ndarray, tolerance: float | None = None, takes: np.ndarray | None = None) -> np.ndarray:
     """One kind per path in ``P`` (rows of :func:`paths`), numbered from the largest kind down (ties: the kind
-    nearest the mean path first)."""
+    nearest the mean path first).
+
+    ``takes``: each path's take, when the paths are of many (:func:`core.group`); kinds that never meet in one
+    take then join when their paths lie within the tolerance on average (:func:`_join_apart`)."""
     n = len(P)
     if n == 0:
         return np.empty(0, dtype=np.int64)
@@ -173,8 +182,10 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     if len(leaders) == 1:
         group = np.zeros(1, dtype=np.int64)
     else:
-        tree = hierarchy.linkage(_dissimilarities(P[leaders], size[leaders]), "complete")
-        group = hierarchy.fcluster(tree, tolerance, criterion="distance") - 1
+        apart_ = _dissimilarities(P[leaders], size[leaders])
+        group = hierarchy.fcluster(hierarchy.linkage(apart_, "complete"), tolerance, criterion="distance") - 1
+        if takes is not None:
+            group = _join_apart(group, owner, np.asarray(takes, dtype=np.int64), apart_, tolerance)
     raw = group[owner]
     counts = np.bincount(raw)
     first = np.full(len(counts), n)
@@ -183,6 +194,45 @@ def cluster(P: np.ndarray, tolerance: float | None = None) -> np.ndarray:
     number = np.empty(len(counts), dtype=np.int64)
     number[rank] = np.arange(len(counts))
     return number[raw]
+
+
+def _join_apart(group: np.ndarray, owner: np.ndarray, takes: np.ndarray, apart_: np.ndarray,
+                tolerance: float) -> np.ndarray:  # fmt: skip
+    """``group`` (a kind per leader; ``owner``: each path's leader, ``takes``: its take) with the kinds joined
+    that never meet in one take and whose paths lie within ``tolerance`` of each other on average (over every
+    two of their paths, a leader standing for the paths it leads; ``apart_``: the leaders' condensed
+    dissimilarities), the nearest two first, as average linkage joins.  Complete linkage keeps a take's own
+    movements apart, but across takes a movement can part by take alone (a person's posture drifting between
+    recordings) and it cannot join those parts; two kinds that meet in a take stay apart however near."""
+    k, leaders = int(group.max()) + 1, len(group)
+    weight = np.bincount(owner, minlength=leaders).astype(float)
+    total = np.zeros((k, k))  # the sum of the dissimilarities between every two kinds' paths
+    at = 0
+    for i in range(leaders - 1):
+        row = apart_[at : at + leaders - 1 - i]
+        at += leaders - 1 - i
+        total[group[i]] += weight[i] * np.bincount(group[i + 1 :], weights=row * weight[i + 1 :], minlength=k)
+    total += total.T
+    count = np.bincount(group, weights=weight, minlength=k)
+    met = np.zeros((k, int(takes.max()) + 1), dtype=bool)  # the takes each kind has paths in
+    met[group[owner], takes] = True
+    with np.errstate(invalid="ignore"):
+        cost = total / np.outer(count, count)
+    cost[met.astype(np.int64) @ met.T.astype(np.int64) > 0] = np.inf  # kinds that meet, and each with itself
+    into = np.arange(k)
+    while True:
+        a, b = divmod(int(np.argmin(cost)), k)
+        if not cost[a, b] <= tolerance:
+            return into[group]
+        total[a] += total[b]
+        total[:, a] += total[:, b]
+        count[a] += count[b]
+        met[a] |= met[b]
+        into[into == b] = a
+        cost[a] = total[a] / (count[a] * count)
+        cost[a, (met & met[a]).any(axis=1) | (into != np.arange(k))] = np.inf
+        cost[:, a] = cost[a]
+        cost[b] = cost[:, b] = np.inf
 
 
 def apart(P: np.ndarray, lag: int, size: np.ndarray | None = None) -> np.ndarray:
@@ -227,14 +277,19 @@ def shared_axes(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float)
     return Vt[:k].T
 
 
-def shared_space(takes: Sequence[tuple[np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
-    """Each take's reduced trajectory ``Z`` (with its components ``basis``) in the axes of
-    :func:`shared_axes`."""
-    axes = shared_axes([(Z.T @ Z, basis) for Z, basis in takes], variance)
-    return [Z @ (basis @ axes) for Z, basis in takes]
+def shared_space(takes: Sequence[tuple[np.ndarray, np.ndarray, np.ndarray]], variance: float) -> list[np.ndarray]:
+    """Each take's reduced trajectory ``Z`` (with its components ``basis`` and the mean pose it is about) in the
+    axes of :func:`shared_axes`, where :func:`core.group` reads its paths."""
+    axes = shared_axes([(Z.T @ Z, basis) for Z, basis, _ in takes], variance)
+    middle = np.mean([centre for *_, centre in takes], axis=0)
+    return [Z @ (basis @ axes) + (centre - middle) @ axes for Z, basis, centre in takes]
 
 
-def in_axes(P: np.ndarray, basis: np.ndarray, axes: np.ndarray) -> np.ndarray:
-    """Paths of one take's reduced space (rows of :func:`paths`) in shared ``axes``."""
+def in_axes(P: np.ndarray, basis: np.ndarray, axes: np.ndarray, offset: np.ndarray | None = None) -> np.ndarray:
+    """Paths of one take's reduced space (rows of :func:`paths`) in shared ``axes``, moved by ``offset`` (feature
+    columns: where the take's mean pose lies)."""
     k = basis.shape[0]
-    return (P.reshape(len(P), POINTS, k) @ (basis @ axes)).reshape(len(P), -1)
+    moments = P.reshape(len(P), POINTS, k) @ (basis @ axes)
+    if offset is not None:
+        moments = moments + np.asarray(offset) @ axes
+    return moments.reshape(len(P), -1)

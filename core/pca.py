@@ -15,9 +15,8 @@ import numpy as np
 FAST_SHARE = 0.25
 #: the take's detail (what kinds across takes are read in) keeps the fewest components reaching this share:
 #: what tells two movements apart may lie in components this take's own variance share drops, as other takes
-#: move there.  On pick-and-place, 0.9 and 0.95 give both people their best (subject 2 0.828 -> 0.967 over
-#: the six movements, subject 1 0.783 as before); 0.99 gives subject 1 0.765 (bench/repetitions.py,
-#: ``detail_table``)
+#: move there.  On pick-and-place, every share from 0.9 up gives both people their best (subject 2 0.757 -> 0.967
+#: over the six movements, subject 1 0.895 at every share; bench/repetitions.py, ``detail_table``)
 DETAIL_VARIANCE = 0.95
 
 

@@ -50,6 +50,9 @@ class Segmentation:
     detail: np.ndarray | None = field(default=None, repr=False)
     #: the components the detail is in (components x feature columns)
     basis: np.ndarray | None = field(default=None, repr=False)
+    #: the filtered rows' mean pose (feature columns), which the trajectory and the detail are about: where the
+    #: take lies, so that takes of other work are compared where they are (:func:`core.group`)
+    centre: np.ndarray | None = field(default=None, repr=False)
     #: the kinds :func:`core.group` gave this take's primitives, with the primitive boundaries they were given
     #: for, and the patterns of kinds numbered across the takes grouped (:func:`core.grouping.grouped`): used in
     #: place of the take's own kinds while the primitives are those
@@ -265,6 +268,8 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     reduction = reduce(filtered, settings.variance, tempo.rhythms(row_cutoffs, settings.cutoff_hz))
     basis = np.zeros((reduction.detail.shape[1], X.shape[1]))
     basis[:, moving if moving.size else [0]] = reduction.detail_axes
+    centre = X[0].astype(float)
+    centre[moving if moving.size else [0]] = filtered.mean(axis=0)
     t2 = time.perf_counter()
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
@@ -283,4 +288,5 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
         levels=levels,
         detail=reduction.detail,
         basis=basis,
+        centre=centre,
     )

@@ -418,9 +418,10 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
         rep = kind["representative"]
         assert library["takes"][rep["take"]][rep["segment"]] == kind["kind"]
         assert sum(len(v) for v in kind["takes"].values()) == kind["count"]
-    # a take whose library record an earlier version wrote, without its bones, is made again, the others kept
+    # a take whose library record an earlier version wrote, without its bones or its mean pose, is made again,
+    # the others kept
     old = strict(out / "131_01.json")
-    del old["library"]["columns"]
+    del old["library"]["columns"], old["library"]["centre"]
     (out / "131_01.json").write_text(json.dumps(old))
     proc = run_module("--jobs", "2", "--level", "repetition", "--library", "--out", str(out), str(takes))
     assert proc.returncode == 0, proc.stderr

@@ -177,6 +177,38 @@ def test_leaders_gathered_a_block_at_a_time_are_those_gathered_one_path_at_a_tim
     assert leaders.tolist() == want_leaders and owner.tolist() == want_owner.tolist()
 
 
+def test_the_same_movements_in_a_take_of_other_work_too_are_of_the_kinds_they_are_in_a_take_of_them_alone():
+    # each take's mean pose lies where its work is: about its own mean, a take of two rhythms would see its
+    # second rhythm displaced from where a take of that rhythm alone sees it (two of its three kinds apart)
+    first, second = [[0, 0, 0], [1, 0, 0], [1, 1, 0]], [[0, 0, 0], [0, 0, 1], [0, 1, 1]]
+    both = np.concatenate([cycles(first, 5)[0], cycles(second, 5, seed=1)[0]])
+    alone, other = cycles(second, 6, seed=2)[0], cycles(first, 6, seed=4)[0]
+    mixed, single = core.group([(X, core.segment(X, FPS)) for X in (both, alone)])
+    moves = single[1:-1]  # the rhythm's three movements, without the resting start and end
+    assert len(set(moves.tolist())) == 3 and set(moves.tolist()) <= set(mixed[len(mixed) // 2 :].tolist())
+    assert not set(moves.tolist()) & set(mixed[1 : len(mixed) // 2].tolist())
+    # and two takes of other movements share none
+    a, b = core.group([(X, core.segment(X, FPS)) for X in (alone, other)])
+    assert not set(a[1:-1].tolist()) & set(b[1:-1].tolist())
+
+
+def test_across_takes_a_kind_parted_by_take_alone_joins_and_two_that_meet_in_one_take_stay_apart():
+    # two pairs of near-identical paths, the pairs 0.4 apart on average and 0.5 at the most: complete linkage
+    # at 0.45 keeps them apart; when each pair lies in takes of its own (a posture drifting between
+    # recordings) they are one kind, and when both pairs come in the same takes, two
+    base = np.linspace(0.0, 1.0, kinds.POINTS)[:, None] * np.array([1.0, 0.5, 0.0])
+    u = np.zeros_like(base)
+    u[:, 2] = 1.0
+    u *= kinds.scales(base.reshape(1, -1))[0] / np.linalg.norm(u)
+    P = np.array([(base + shift * u).ravel() for shift in (0.0, 0.1, 0.4, 0.5)])
+    assert len(set(kinds.cluster(P, tolerance=0.45).tolist())) == 2
+    assert len(set(kinds.cluster(P, tolerance=0.45, takes=np.array([0, 1, 2, 3])).tolist())) == 1
+    met = kinds.cluster(P, tolerance=0.45, takes=np.array([0, 1, 0, 1]))
+    assert met[0] == met[1] != met[2] == met[3]
+    # on average they lie 0.4 apart: below that tolerance, parted by take or not, two kinds
+    assert len(set(kinds.cluster(P, tolerance=0.39, takes=np.array([0, 1, 2, 3])).tolist())) == 2
+
+
 def test_primitives_that_end_far_apart_are_not_of_a_kind_however_close_their_ways():
     # one path, and the same path bending away over its last moments (moving the box on the table and moving
     # the hand down to rest: one start, most of the way alike, two ends): 0.2 of the size apart on average
@@ -235,7 +267,7 @@ def test_takes_of_other_bones_get_kinds_of_their_own_and_bones_in_another_order_
     takes = [slow, fast[:, order], other, slow]
     columns = [names, [names[j] for j in order], names, [("Hips", c) for c in "wxyz"]]
     segs = [core.segment(X, FPS) for X in takes]
-    parts = [(s.detail.T @ s.detail, s.basis, kinds.paths(s.detail, s.segments)) for s in segs]
+    parts = [core.grouping.part(s) for s in segs]
     found, shared, skeleton = core.grouping.by_skeleton(parts, columns, segs[0].settings.variance)
     # the reordered take is grouped as if its columns were in the others' order (its skeleton's kinds are
     # numbered on from the other skeleton's)

@@ -22,12 +22,14 @@ in components one take's own share drops, as the other takes move there
 (on pick-and-place, subject 2's six movements: ARI 0.828 in the takes' own
 components, 0.967 in their detail).  Their tolerance is its own
 (:data:`LIBRARY_TOLERANCE`), chosen on people, where a take's is chosen on
-repeated work.  And a movement can part by take alone, a person's posture
-drifting between recordings, where complete linkage, which keeps a take's
-own movements apart, cannot join it: two kinds that never meet in one take
-join when their paths lie within the tolerance on average, as average
-linkage joins (on pick-and-place, subject 1's six movements: 0.783 -> 0.853,
-both people 0.703 -> 0.897; subject 2 0.967 as before).
+repeated work.  Each take's paths lie where its mean pose lies, so the same
+movement in takes of other work is compared where it is.  And a movement can
+part by take alone, a person's posture drifting between recordings, where
+complete linkage, which keeps a take's own movements apart, cannot join it:
+two kinds that never meet in one take join when their paths lie within the
+tolerance on average, as average linkage joins (on pick-and-place, the six
+movements: subject 1 0.783 -> 0.895, both people 0.703 -> 0.872, subject 2
+0.967 as before).
 
 Complete linkage is quadratic, so above :data:`EXACT_UP_TO` paths, near-identical
 ones (repeated work holds many) are first gathered into leaders a quarter of

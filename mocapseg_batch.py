@@ -312,7 +312,7 @@ def up_to_date(take: Take, paths: dict[str, Path], options: dict, version: str) 
     if not all(complete(p) for p in paths.values()):
         return False
     data = json.loads(paths["json"].read_text())
-    if not {"columns", "centre"} <= set(data.get("library", {"columns": None, "centre": None})):
+    if "library" in data and not {"columns", "centre"} <= data["library"].keys():
         return False  # a library record of an earlier version, without its skeleton or where it lies
     return data.get("input") == take.record and data.get("options") == options and data.get("version") == version
 

@@ -153,12 +153,10 @@ def take(job: dict, mocapseg) -> dict:
         "timings": {**seg.timings, "take": time.perf_counter() - t0},
     }
     if job.get("library"):  # what the parent groups every take of the run by (core.grouping.group_paths)
-        kinds = importlib.import_module(f"{mocapseg.__name__}.core.kinds")
-        detail = seg.detail
+        scatter, basis, paths, centre = core.grouping.part(seg)
         summary["library"] = {
-            "scatter": (detail.T @ detail).tolist(), "basis": seg.basis.tolist(),
-            "paths": kinds.paths(detail, seg.segments).tolist(), "variance": seg.settings.variance,
-            "centre": seg.centre.tolist(),  # the mean pose the detail is about: where the take lies
+            "scatter": scatter.tolist(), "basis": basis.tolist(), "paths": paths.tolist(),
+            "variance": seg.settings.variance, "centre": centre.tolist(),
             "columns": [list(c) for c in columns],  # each feature column's bone and channel: its skeleton
         }  # fmt: skip
     if job["plots"]:

@@ -102,7 +102,7 @@ def by_skeleton(
         aligned = []
         for i in takes:  # each take's components and mean pose over the columns in ``order``
             inner, basis, P, centre = parts[i]
-            at = [{c: j for j, c in enumerate(labels[i])}[c] for c in order] if labels[i] != order else slice(None)
+            at = in_order(labels[i], order) if labels[i] != order else slice(None)
             aligned.append((inner, basis[:, at], P, np.asarray(centre)[at]))
         paths = shared_paths(aligned, variance)
         found = group_shared(paths, tolerance)
@@ -110,3 +110,10 @@ def by_skeleton(
             out[i], shared[i], skeleton[i] = k + offset, p, number
         offset += 1 + max((int(k.max()) for k in found if len(k)), default=-1)
     return out, shared, skeleton
+
+
+def in_order(labels: Sequence[Hashable], order: Sequence[Hashable]) -> list[int]:
+    """Where each label of ``order`` lies in ``labels`` (the same labels in another order): the columns of a
+    take whose bones come in another order, put in ``order``."""
+    where = {label: j for j, label in enumerate(labels)}
+    return [where[label] for label in order]

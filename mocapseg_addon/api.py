@@ -135,9 +135,9 @@ def group(
     for obj, take in zip(objs, read, strict=True):
         if set(take.columns) != set(first):
             raise ActionError(f"these takes cannot be grouped: {_other_skeleton(objs[0], first, obj, take.columns)}")
-        where = {column: i for i, column in enumerate(take.columns)}
-        features = take.features[:, [where[c] for c in first]] if take.columns != first else take.features
-        take = dataclasses.replace(take, features=features, columns=first)
+        if take.columns != first:  # the same bones in another order: read in the first take's
+            take = dataclasses.replace(take, features=take.features[:, core.grouping.in_order(take.columns, first)],
+                                       columns=first)  # fmt: skip
         takes.append((take.features, _segment_take(take, rate, settings.replace(level="primitive"), 0.0)))
     try:
         found = core.group(takes)
@@ -150,9 +150,10 @@ def _other_skeleton(a: bpy.types.Object, mine: tuple, b: bpy.types.Object, their
     """What tells two armatures' columns apart: the bones (or, with the same bones, the channels) only one reads."""
 
     def only(x: tuple, y: tuple) -> str:
-        names = list(dict.fromkeys(bone for bone, _ in x if bone not in {bone for bone, _ in y}))
+        bones, columns = {bone for bone, _ in y}, set(y)
+        names = list(dict.fromkeys(bone for bone, _ in x if bone not in bones))
         if not names:
-            names = [f"{bone} {channel}" for bone, channel in x if (bone, channel) not in set(y)]
+            names = [f"{bone} {channel}" for bone, channel in x if (bone, channel) not in columns]
         shown = ", ".join(repr(n) for n in names[:3])
         return (shown + (f" and {len(names) - 3} more" if len(names) > 3 else "")) if names else "nothing"
 

@@ -424,7 +424,7 @@ def phase_table(seeds: tuple[int, ...] = EVAL_SEEDS) -> str:
     return "\n".join(rows)
 
 
-def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.42, 0.44, 0.46, 0.47, 0.5)) -> str:
+def tolerance_table(values: tuple[float, ...] = (0.35, 0.4, 0.42, 0.44, 0.46, 0.47, 0.5, 0.55)) -> str:
     """How the kinds' two tolerances were chosen: each value's ARI per person with it as the library's
     (``core.kinds.LIBRARY_TOLERANCE``, what ``core.group`` uses), and its worst phase-free F1 over the
     repeated-work tuning seeds with it as a take's own (``core.kinds.TOLERANCE``)."""

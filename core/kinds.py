@@ -57,7 +57,7 @@ from .pca import kept
 POINTS = 8
 #: paths of one take closer than this share of the larger one's size are of a kind: the value with the best
 #: worst repeated-work regime on the tuning seeds, what a take's kinds are for (its repetitions;
-#: bench/repetitions.py, ``tolerance_table``: 0.923, against 0.917 at 0.35 and 0.4, 0.915 at 0.45, 0.901 at 0.55)
+#: bench/repetitions.py, ``tolerance_table``: 0.923, against 0.917 at 0.35 and 0.4, 0.914 at 0.47, 0.901 at 0.55)
 TOLERANCE = 0.5
 #: the same across takes (:func:`core.group`), where kinds are read in each take's detail
 #: (:data:`core.pca.DETAIL_VARIANCE`) and kinds that never meet in one take join within it on average: the middle

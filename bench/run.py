@@ -24,6 +24,7 @@ import math
 import time
 from pathlib import Path
 
+import activities
 import labels
 import numpy as np
 import pauses
@@ -336,6 +337,9 @@ def main() -> None:
     windows = repetitions.window_table()
     anchored = repetitions.anchored_table()
     fast = repetitions.fast_table()
+    exercises = activities.exercises_table()
+    penalties = activities.penalty_table()
+    kind_tolerances = activities.tolerance_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
@@ -500,6 +504,22 @@ poses on the fewest principal components reaching that share, then one space for
 own 80 %), at the shipped tolerance; a take's own cuts and kinds never depend on it:
 
 {kinds_detail}
+
+## Activities against people (cmu_exercises)
+
+Three exercise warm-ups of one person, labelled with which exercise is done when (bench/activities.py).
+Bout boundaries one-to-one within 1 s; kinds over the three takes at once (Hamming after matching, ARI).
+Every constant of `core.activities` was chosen on these takes.
+
+{exercises}
+
+The penalty (exercises in sample; pick-and-place, one task a recording, out of sample):
+
+{penalties}
+
+The kind tolerance:
+
+{kind_tolerances}
 
 ## Real takes without labels
 

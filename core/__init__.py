@@ -17,6 +17,7 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.pipeline`  the whole pipeline, :func:`segment`, and granularity and level after the fact
 - :mod:`.kinds`     which primitives look alike; :func:`group` does it across takes
 - :mod:`.repetitions` where each repetition of a repeated pattern of kinds starts, and which are loops
+- :mod:`.activities` where one activity (a bout of one movement) gives way to another, and which are alike
 
 The default method is HCC+ (``method="hcc+"``); ``method="hcc"`` is the
 paper, exact.  What each of HCC+'s cues contributes, measured by switching
@@ -49,7 +50,7 @@ on one person (bench/tune_hccplus.py) HCC+ scores 0.679 on subject 1 and
 0.734 on subject 2; it is first in every synthetic regime.
 """
 
-from . import baselines, cosine, cycles, features, hcc, hccplus, kinds, lowpass, pca, repetitions, tempo
+from . import activities, baselines, cosine, cycles, features, hcc, hccplus, kinds, lowpass, pca, repetitions, tempo
 from .grouping import group
 from .pipeline import Segmentation, segment
 from .settings import METHODS, Settings
@@ -58,6 +59,7 @@ __all__ = [
     "METHODS",
     "Segmentation",
     "Settings",
+    "activities",
     "baselines",
     "cosine",
     "cycles",

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import dataclasses
 from collections import Counter
 from collections.abc import Hashable, Sequence
 
 import numpy as np
 
-from . import kinds
+from . import activities, kinds
 from .checks import as_trajectory
 from .pipeline import Segmentation
 
@@ -46,11 +47,25 @@ def grouped(segmentations: Sequence[Segmentation], found: Sequence[np.ndarray], 
     """Each segmentation with its primitives' kinds from :func:`group`, at ``level``; at the repetition level
     one pattern of primitive kinds is one kind of segment in every take (numbered by how many segments of all
     the takes hold it, then by the pattern), so a repetition's kind says the same in each take of a library.
-    A take's own patterns are numbered in the order they come instead."""
+    A take's own patterns are numbered in the order they come instead.  Activities are given kinds across the
+    takes too (:func:`activity_kinds`): the jumping jacks of two takes are one kind."""
     repeated = [s.with_kinds(k).at(level="repetition") for s, k in zip(segmentations, found, strict=True)]
     held = Counter(s.patterns[k] for s in repeated for k in s.kinds.tolist())
     table = tuple(sorted(held, key=lambda h: (-held[h], h)))
-    return [s.with_kinds(k, table).at(level=level) for s, k in zip(segmentations, found, strict=True)]
+    acts = activity_kinds(segmentations)
+    return [dataclasses.replace(s, grouped_activities=a).with_kinds(k, table).at(level=level)
+            for s, k, a in zip(segmentations, found, acts, strict=True)]  # fmt: skip
+
+
+def activity_kinds(segmentations: Sequence[Segmentation]) -> list[np.ndarray | None]:
+    """One array of activity kinds per take, consistent across them (:func:`core.activities.cluster` over every
+    take's activities at once), numbered in the order the takes' activities come; None for a take made
+    without activities."""
+    if any(s.activities is None for s in segmentations):
+        return [None] * len(segmentations)
+    poses = [p for s in segmentations for p in s.activities.poses]
+    found = activities.cluster(poses) if poses else np.empty(0, dtype=np.int64)
+    return np.split(found, np.cumsum([len(s.activities.poses) for s in segmentations])[:-1])
 
 
 def group_paths(parts: Sequence[Part], variance: float, tolerance: float | None = None) -> list[np.ndarray]:

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from . import baselines, hcc, hccplus, kinds, repetitions, tempo
+from . import activities, baselines, hcc, hccplus, kinds, repetitions, tempo
 from .checks import as_trajectory, check_fps
 from .cosine import adjacent
 from .pca import reduce
@@ -70,6 +70,11 @@ class Segmentation:
     repetitions: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
     #: per segment: whether the repetition it is (or lies in) is a loop, its last pose back at its first
     loops: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=bool))
+    #: the take's activities (:mod:`core.activities`), found once from the filtered rows: the activity level's
+    #: cuts, whatever the granularity
+    activities: activities.Activities | None = field(default=None, repr=False)
+    #: the activities' kinds across the takes grouped (:func:`core.grouping.grouped`), in place of the take's own
+    grouped_activities: np.ndarray | None = field(default=None, repr=False)
 
     @property
     def method(self) -> str:
@@ -120,8 +125,11 @@ class Segmentation:
             )
         settings = self.settings.replace(**changes)
         start = time.perf_counter()
-        rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
-        cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped)
+        if settings.level == "activity":
+            cut = _activities(self.activities, self.grouped_activities)
+        else:
+            rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
+            cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped)
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
@@ -247,6 +255,23 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
     }
 
 
+def _activities(found: activities.Activities | None, grouped: np.ndarray | None = None) -> dict[str, Any]:
+    """The activity level of a take from its activities (and their kinds across takes, when grouped): every
+    activity a segment, its boundaries as strong as a take's longest rest (180 degrees)."""
+    if found is None:
+        raise ValueError("this segmentation has no activities (made by an older version): segment the take again")
+    n = len(found.kinds)
+    return {
+        "boundaries": found.boundaries,
+        "strengths": np.full(n - 1, 180.0),
+        "kinds": found.kinds if grouped is None else grouped,
+        "patterns": (),
+        "bouts": np.full(n, -1),
+        "repetitions": np.zeros(n, dtype=np.int64),
+        "loops": np.zeros(n, dtype=bool),
+    }
+
+
 def segment(features: np.ndarray, fps: float, settings: Settings | None = None, **overrides: Any) -> Segmentation:
     """Segment a take given as feature rows (frames x dims) sampled at ``fps``.
 
@@ -273,7 +298,9 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     t2 = time.perf_counter()
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
-    cut = _structure(reduction.Z, settings.level, rows, strengths)
+    found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]))
+    cut = (_activities(found) if settings.level == "activity" else
+           _structure(reduction.Z, settings.level, rows, strengths))  # fmt: skip
     t4 = time.perf_counter()
     return Segmentation(
         **cut,
@@ -289,4 +316,5 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
         detail=reduction.detail,
         basis=basis,
         centre=centre,
+        activities=found,
     )

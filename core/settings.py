@@ -17,8 +17,9 @@ from .features import REPRESENTATIONS
 
 #: every accepted ``method`` name
 METHODS: tuple[str, ...] = ("hcc+", "hcc", "velocity", "curvature")
-#: where the cuts fall: between primitives, or where each repetition of a repeated pattern starts
-LEVELS: tuple[str, ...] = ("primitive", "repetition")
+#: where the cuts fall: between primitives, where each repetition of a repeated pattern starts, or where one
+#: activity gives way to another
+LEVELS: tuple[str, ...] = ("primitive", "repetition", "activity")
 #: each method's merge angle when none is given: the paper's right angle for HCC; for HCC+ the angle
 #: chosen with its constants (bench/tune_hccplus.py); the baselines have no hierarchy to merge
 DEFAULT_MERGE_ANGLE: dict[str, float] = {"hcc+": 30.0, "hcc": 90.0, "velocity": 90.0, "curvature": 90.0}
@@ -64,7 +65,8 @@ class Settings:
         "primitive",
         "Cut At",
         "primitive: a cut between every two primitives; repetition: a cut where each repetition of a repeated "
-        "pattern of primitive kinds starts and where the last one ends, and at the rests between other movements",
+        "pattern of primitive kinds starts and where the last one ends, and at the rests between other movements; "
+        "activity: a cut where one activity (a bout of one movement, a stretch of another) gives way to the next",
         choices=LEVELS,
     )
     representation: str = _param(

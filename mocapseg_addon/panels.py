@@ -6,6 +6,8 @@ import textwrap
 
 import bpy
 
+#: what the list of segments is called at each level
+NOUNS = {"primitive": "Primitives", "repetition": "Repetitions and Movements", "activity": "Activities"}
 DETECTION = ("method", "merge_angle", "min_length", "level", "cutoff_hz", "filter_order", "variance", "representation")
 READING = ("bones", "include_root_location", "fps")
 OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
@@ -55,7 +57,7 @@ class MocapsegPanel:
             if result.actions:
                 box.label(text=f"{result.actions} primitive actions made")
             header, body = layout.panel(f"mocapseg_primitives_{self.bl_space_type.lower()}", default_closed=True)
-            noun = "Repetitions and Movements" if result.level == "repetition" else "Primitives"
+            noun = NOUNS.get(result.level, "Primitives")
             header.label(text=f"{noun} ({len(result.primitives)})")
             if body:
                 self.draw_primitives(body, result, context.scene)

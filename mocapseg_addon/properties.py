@@ -15,7 +15,7 @@ from . import live
 LABELS = {
     "method": {"hcc+": "HCC+", "hcc": "HCC (paper)", "velocity": "Velocity", "curvature": "Curvature"},
     "representation": {"quaternion": "Quaternions", "euler": "Euler Angles"},
-    "level": {"primitive": "Primitives", "repetition": "Repetitions"},
+    "level": {"primitive": "Primitives", "repetition": "Repetitions", "activity": "Activities"},
 }
 
 

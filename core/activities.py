@@ -1,0 +1,178 @@
+"""Activities: the stretches of a take in which one movement goes on (a bout of jumping jacks, a walk), and which
+stretches, in one take or many, are the same activity.
+
+A take is read as a sequence of short windows (:data:`WINDOW_S`, every
+1/:data:`RATE_HZ` s), each described by the mean pose and the spread of every
+feature column within it: a bout of one repeated movement keeps both steady
+however long its cycle, and another movement changes them.  The cuts are the
+partition of those windows that costs least, a window's cost being how unlike
+(in a Gaussian kernel, :func:`change_points`) it is to the rest of its
+stretch, plus :data:`PENALTY` a cut: the kernel change-point cost (Arlot,
+Celisse and Harchaoui), solved exactly by dynamic programming over stretches
+up to :data:`MAX_S` long.  The kernel's width is read from the take itself
+(:data:`BANDWIDTH` of the median distance between its windows), so a take of
+large movements and one of small ones are cut alike.
+
+Two activities are one kind when their poses are nearly as close to each
+other's as to their own (:func:`energy`, the energy statistic of Székely and
+Rizzo scaled to 0..1); kinds join nearest first, on average, while that holds
+within :data:`KIND_TOLERANCE`.  Two movements about one mean pose that swing other joints are told apart by
+the cut but may share a kind.
+
+Every constant was chosen on the exercise warm-ups of ``cmu_exercises``
+(bench/activities.py prints the table and its neighbours).
+"""
+
+from __future__ import annotations
+
+import itertools
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.cluster.hierarchy import fcluster, linkage
+from scipy.ndimage import uniform_filter1d
+from scipy.spatial.distance import cdist, squareform
+
+#: windows are read this often (Hz) ...
+RATE_HZ = 10.0
+#: ... each this long (seconds): the mean and spread over one second
+WINDOW_S = 1.0
+#: a cut costs as much as this many windows wholly unlike their stretch; 8-12 all find the exercise bouts at
+#: F1 >= 0.93 at 1 s, 9-11 at 1.0 (bench/activities.py, ``penalty_table``)
+PENALTY = 10.0
+#: the kernel's width, as a share of the median distance between a take's windows
+BANDWIDTH = 0.5
+#: the shortest activity (seconds)
+MIN_S = 1.0
+#: the longest stretch the partition considers (seconds): a longer bout is cut, and its pieces are one activity
+#: again when they are of one kind
+MAX_S = 60.0
+#: two activities are one kind while their energy statistic is at most this on average; 0.14-0.2 find the
+#: seven exercises of ``cmu_exercises`` in 8 kinds (Hamming 0.067), 0.23 joins two (bench/activities.py)
+KIND_TOLERANCE = 0.18
+
+
+@dataclass(frozen=True)
+class Activities:
+    """A take's activities: ``boundaries`` (rows where each after the first starts), each one's ``kinds``
+    (within the take) and, per activity, its poses sampled at :data:`RATE_HZ` (rows x feature columns),
+    which kinds across takes compare."""
+
+    boundaries: np.ndarray
+    kinds: np.ndarray
+    poses: tuple[np.ndarray, ...]
+
+
+def step(fps: float) -> int:
+    """Rows between two windows at ``fps``."""
+    return max(1, round(fps / RATE_HZ))
+
+
+def windows(F: np.ndarray, fps: float) -> np.ndarray:
+    """Each window's mean and spread per column (windows x 2 columns), one every :func:`step` rows."""
+    w = max(2, round(WINDOW_S * fps))
+    mean = uniform_filter1d(F, w, axis=0, mode="nearest")
+    spread = np.sqrt(np.maximum(uniform_filter1d(F * F, w, axis=0, mode="nearest") - mean * mean, 0.0))
+    return np.hstack([mean, spread])[:: step(fps)]
+
+
+def change_points(W: np.ndarray, penalty: float | None = None, min_len: int = 10, max_len: int = 600) -> np.ndarray:
+    """Where the least-cost partition of windows ``W`` cuts (window indices, ascending): each stretch costs the
+    sum of its windows' kernel distance to the stretch's mean in feature space (a Gaussian kernel of width
+    :data:`BANDWIDTH` of the median distance), each cut ``penalty``; stretches are ``min_len`` to ``max_len``
+    windows long (the last may be shorter than ``min_len`` only when the whole take is)."""
+    penalty = PENALTY if penalty is None else penalty
+    n = len(W)
+    if n < 2 * min_len:
+        return np.empty(0, dtype=np.int64)
+    centred = W - W.mean(axis=0)
+    sample = centred[:: max(1, n // 400)]
+    width = BANDWIDTH * float(np.median(cdist(sample, sample)[np.triu_indices(len(sample), 1)]))
+    if width <= 0:
+        return np.empty(0, dtype=np.int64)
+    gamma = 1.0 / (2.0 * width * width)
+    best = np.full(n + 1, np.inf)
+    best[0] = -penalty
+    back = np.zeros(n + 1, dtype=np.int64)
+    block = np.zeros(1)  # block[m]: the kernel summed over the last m windows before the current end, squared
+    for b in range(1, n + 1):
+        lo = max(0, b - max_len)
+        k = np.exp(-gamma * ((centred[lo:b] - centred[b - 1]) ** 2).sum(axis=1))[::-1]  # k[m]: window b-1-m
+        grown = np.empty(len(k) + 1)
+        grown[0] = 0.0
+        grown[1:] = block[: len(k)] + 2.0 * np.cumsum(k) - 1.0
+        block = grown
+        lengths = np.arange(min_len, len(k) + 1)
+        if lengths.size == 0:
+            continue
+        cost = best[b - lengths] + lengths - block[lengths] / lengths + penalty
+        i = int(np.argmin(cost))
+        best[b], back[b] = cost[i], b - lengths[i]
+    if not np.isfinite(best[n]):
+        return np.empty(0, dtype=np.int64)
+    cuts, at = [], n
+    while at > 0:
+        at = int(back[at])
+        if at > 0:
+            cuts.append(at)
+    return np.array(sorted(cuts), dtype=np.int64)
+
+
+def energy(A: np.ndarray, B: np.ndarray) -> float:
+    """How unlike two sets of poses are, 0 (one distribution) to 1 (far apart): one minus the mean distance
+    within each set over the mean distance between them (the energy statistic, scaled)."""
+    between = float(cdist(A, B).mean())
+    if between <= 0:
+        return 0.0
+    within = (float(cdist(A, A).mean()) + float(cdist(B, B).mean())) / 2
+    return max(0.0, 1.0 - within / between)
+
+
+def cluster(poses: list[np.ndarray], tolerance: float | None = None) -> np.ndarray:
+    """Kinds (from 0, in order of first appearance) of activities given as sets of poses: average linkage of
+    their :func:`energy`, cut at ``tolerance`` (default :data:`KIND_TOLERANCE`)."""
+    tolerance = KIND_TOLERANCE if tolerance is None else tolerance
+    n = len(poses)
+    if n <= 1:
+        return np.zeros(n, dtype=np.int64)
+    D = np.zeros((n, n))
+    for i in range(n):
+        for j in range(i + 1, n):
+            D[i, j] = D[j, i] = energy(poses[i], poses[j])
+    labels = fcluster(linkage(squareform(D, checks=False), "average"), tolerance, "distance")
+    return first_seen(labels)
+
+
+def first_seen(labels: np.ndarray) -> np.ndarray:
+    """``labels`` renumbered from 0 in the order each first appears."""
+    order: dict[int, int] = {}
+    return np.array([order.setdefault(int(v), len(order)) for v in labels], dtype=np.int64)
+
+
+def find(F: np.ndarray, fps: float, still: np.ndarray | None = None, moving: np.ndarray | None = None) -> Activities:
+    """A take's activities from its filtered feature rows ``F`` (frames x columns) at ``fps``; their poses in
+    every feature column when ``F`` holds only the ``moving`` ones, the others at ``still`` (the take's first
+    row), so takes that move other columns can be compared."""
+    s = step(fps)
+    cuts = change_points(windows(F, fps), min_len=max(2, round(MIN_S * RATE_HZ)), max_len=round(MAX_S * RATE_HZ))
+    rows = np.minimum(cuts * s, len(F) - 1)
+    edges = [0, *rows.tolist(), len(F)]
+    poses = [F[a:b:s] for a, b in itertools.pairwise(edges)]
+    kinds = cluster(poses)
+    # a stretch cut only because it reached MAX_S is one activity with its neighbour when they are of one kind
+    longest = round(MAX_S * RATE_HZ) * s
+    forced = (np.diff(edges)[:-1] >= longest) | (np.diff(edges)[1:] >= longest)
+    keep = np.flatnonzero((kinds[1:] != kinds[:-1]) | ~forced)
+    merged_rows = rows[keep]
+    merged_edges = [0, *merged_rows.tolist(), len(F)]
+    merged = [_full(F[a:b:s], still, moving) for a, b in itertools.pairwise(merged_edges)]
+    return Activities(merged_rows.astype(np.int64), first_seen(kinds[np.r_[0, keep + 1]]), tuple(merged))
+
+
+def _full(rows: np.ndarray, still: np.ndarray | None, moving: np.ndarray | None) -> np.ndarray:
+    """``rows`` of the moving columns in every column, the others at ``still``."""
+    if still is None or moving is None:
+        return rows
+    out = np.tile(np.asarray(still, dtype=float), (len(rows), 1))
+    out[:, moving] = rows
+    return out

@@ -46,7 +46,7 @@ BANDWIDTH = 0.5
 MIN_S = 1.0
 #: the longest stretch the partition considers (seconds): a longer bout is cut, and its pieces are one activity
 #: again when they are of one kind
-MAX_S = 60.0
+MAX_S = 30.0
 #: two activities are one kind while their energy statistic is at most this on average; 0.14-0.2 find the
 #: seven exercises of ``cmu_exercises`` in 8 kinds (Hamming 0.067), 0.23 joins two (bench/activities.py)
 KIND_TOLERANCE = 0.18
@@ -121,24 +121,34 @@ def change_points(W: np.ndarray, penalty: float | None = None, min_len: int = 10
 def energy(A: np.ndarray, B: np.ndarray) -> float:
     """How unlike two sets of poses are, 0 (one distribution) to 1 (far apart): one minus the mean distance
     within each set over the mean distance between them (the energy statistic, scaled)."""
+    return _energy(A, B, float(cdist(A, A).mean()), float(cdist(B, B).mean()))
+
+
+def _energy(A: np.ndarray, B: np.ndarray, within_a: float, within_b: float) -> float:
     between = float(cdist(A, B).mean())
     if between <= 0:
         return 0.0
-    within = (float(cdist(A, A).mean()) + float(cdist(B, B).mean())) / 2
-    return max(0.0, 1.0 - within / between)
+    return max(0.0, 1.0 - (within_a + within_b) / (2 * between))
+
+
+#: kinds compare at most this many poses of an activity, evenly spaced (a minute at 10 Hz holds 600)
+MOST_POSES = 64
 
 
 def cluster(poses: list[np.ndarray], tolerance: float | None = None) -> np.ndarray:
     """Kinds (from 0, in order of first appearance) of activities given as sets of poses: average linkage of
-    their :func:`energy`, cut at ``tolerance`` (default :data:`KIND_TOLERANCE`)."""
+    their :func:`energy` (over at most :data:`MOST_POSES` of each), cut at ``tolerance`` (default
+    :data:`KIND_TOLERANCE`)."""
     tolerance = KIND_TOLERANCE if tolerance is None else tolerance
     n = len(poses)
     if n <= 1:
         return np.zeros(n, dtype=np.int64)
+    sets = [p[np.linspace(0, len(p) - 1, min(len(p), MOST_POSES)).round().astype(int)] for p in poses]
+    within = [float(cdist(p, p).mean()) for p in sets]
     D = np.zeros((n, n))
     for i in range(n):
         for j in range(i + 1, n):
-            D[i, j] = D[j, i] = energy(poses[i], poses[j])
+            D[i, j] = D[j, i] = _energy(sets[i], sets[j], within[i], within[j])
     labels = fcluster(linkage(squareform(D, checks=False), "average"), tolerance, "distance")
     return first_seen(labels)
 
@@ -149,12 +159,15 @@ def first_seen(labels: np.ndarray) -> np.ndarray:
     return np.array([order.setdefault(int(v), len(order)) for v in labels], dtype=np.int64)
 
 
-def find(F: np.ndarray, fps: float, still: np.ndarray | None = None, moving: np.ndarray | None = None) -> Activities:
+def find(F: np.ndarray, fps: float, still: np.ndarray | None = None, moving: np.ndarray | None = None,
+         Z: np.ndarray | None = None) -> Activities:  # fmt: skip
     """A take's activities from its filtered feature rows ``F`` (frames x columns) at ``fps``; their poses in
     every feature column when ``F`` holds only the ``moving`` ones, the others at ``still`` (the take's first
-    row), so takes that move other columns can be compared."""
+    row), so takes that move other columns can be compared.  The windows are read in ``Z`` when given (the
+    same rows on the take's principal components: far fewer columns, the same cuts)."""
     s = step(fps)
-    cuts = change_points(windows(F, fps), min_len=max(2, round(MIN_S * RATE_HZ)), max_len=round(MAX_S * RATE_HZ))
+    W = windows(F if Z is None else Z, fps)
+    cuts = change_points(W, min_len=max(2, round(MIN_S * RATE_HZ)), max_len=round(MAX_S * RATE_HZ))
     rows = np.minimum(cuts * s, len(F) - 1)
     edges = [0, *rows.tolist(), len(F)]
     poses = [F[a:b:s] for a, b in itertools.pairwise(edges)]

@@ -38,7 +38,8 @@ RATE_HZ = 10.0
 #: ... each this long (seconds): the mean and spread over one second
 WINDOW_S = 1.0
 #: a cut costs as much as this many windows wholly unlike their stretch; 8-12 all find the exercise bouts at
-#: F1 >= 0.93 at 1 s, 9-11 at 1.0 (bench/activities.py, ``penalty_table``)
+#: F1 >= 0.93 at 1 s, 9-10 at 1.0, and from 10 each pick-and-place recording (one task) gets at most 3
+#: activities (bench/activities.py, ``penalty_table``)
 PENALTY = 10.0
 #: the kernel's width, as a share of the median distance between a take's windows
 BANDWIDTH = 0.5
@@ -47,8 +48,9 @@ MIN_S = 1.0
 #: the longest stretch the partition considers (seconds): a longer bout is cut, and its pieces are one activity
 #: again when they are of one kind
 MAX_S = 30.0
-#: two activities are one kind while their energy statistic is at most this on average; 0.14-0.2 find the
-#: seven exercises of ``cmu_exercises`` in 8 kinds (Hamming 0.067), 0.23 joins two (bench/activities.py)
+#: two activities are one kind while their energy statistic is at most this on average; 0.17-0.2 find the
+#: seven exercises of ``cmu_exercises`` in 8 kinds (Hamming 0.066), 0.23 joins two (bench/activities.py,
+#: ``tolerance_table``)
 KIND_TOLERANCE = 0.18
 
 

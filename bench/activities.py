@@ -11,8 +11,9 @@ Rand index beside it.
 
 Beside :mod:`core.activities` (its constants chosen on these takes):
 
-- the peer: ruptures' ``KernelCPD`` (rbf kernel, its own width) on the same
-  windows, its penalty the best on these takes, and Ward clustering of its
+- the peer: ruptures' ``KernelCPD`` (rbf kernel, its own width) on the
+  windows of every filtered column (ours reads them on the take's principal
+  components), its penalty the best on these takes, and Ward clustering of its
   segments' mean windows *given* the true number of exercises;
 - k-means on the windows given that number;
 - chance: each take's found boundaries shifted round the take by a random
@@ -59,10 +60,12 @@ def f1(found: list[np.ndarray], truth: list[np.ndarray], fps: float) -> float:
 
 def _takes() -> list[tuple[amc.Take, np.ndarray, np.ndarray]]:
     """Each take, its features and the label changes (rows)."""
-    out = []
-    for take in amc.load():
-        out.append((take, take.features(), np.flatnonzero(np.diff(take.labels)) + 1))
-    return out
+    return [(take, take.features(), np.flatnonzero(np.diff(take.labels)) + 1) for take in amc.load()]
+
+
+def _windows(takes) -> list[np.ndarray]:
+    """Each take's windows of every filtered column, as the peer and k-means read them."""
+    return [activities.windows(lowpass(X, take.fps, 3.0, 5), take.fps) for take, X, _ in takes]
 
 
 def _ours(takes, penalty: float = activities.PENALTY) -> list[core.Segmentation]:
@@ -81,13 +84,12 @@ def _kinds_of(takes, segs: list[core.Segmentation]) -> tuple[np.ndarray, int]:
     return frames, len(np.unique(frames))
 
 
-def _peer(takes, penalty: float) -> tuple[list[np.ndarray], np.ndarray]:
+def _peer(takes, windows: list[np.ndarray], penalty: float) -> tuple[list[np.ndarray], np.ndarray]:
     """ruptures' KernelCPD on the windows, and Ward clustering of its segments given the true number of kinds."""
     import ruptures
 
     cuts, means, spans = [], [], []
-    for take, X, _ in takes:
-        W = activities.windows(lowpass(X, take.fps, 3.0, 5), take.fps)
+    for (take, X, _), W in zip(takes, windows, strict=True):
         step = activities.step(take.fps)
         found = ruptures.KernelCPD(kernel="rbf", min_size=10).fit(W).predict(pen=penalty)
         edges = [0, *found]
@@ -100,8 +102,7 @@ def _peer(takes, penalty: float) -> tuple[list[np.ndarray], np.ndarray]:
     return cuts, frames
 
 
-def _kmeans_windows(takes) -> np.ndarray:
-    W = [activities.windows(lowpass(X, t.fps, 3.0, 5), t.fps) for t, X, _ in takes]
+def _kmeans_windows(takes, W: list[np.ndarray]) -> np.ndarray:
     step = activities.step(takes[0][0].fps)
     k = len(np.unique(np.concatenate([t.labels for t, _, _ in takes])))
     found = repetitions._kmeans(np.vstack(W), k)
@@ -144,13 +145,13 @@ def exercises_table() -> str:
     truth = [c for _, _, c in takes]
     segs = _ours(takes)
     frames, found_k = _kinds_of(takes, segs)
-    from repetitions import adjusted_rand
-
+    adjusted_rand = repetitions.adjusted_rand
+    windows = _windows(takes)
     peer_grid = (2.0, 5.0, 10.0, 20.0, 40.0)
-    peer = {p: _peer(takes, p) for p in peer_grid}
+    peer = {p: _peer(takes, windows, p) for p in peer_grid}
     best_peer = max(peer_grid, key=lambda p: f1(peer[p][0], truth, fps))
     peer_cuts, peer_frames = peer[best_peer]
-    km = _kmeans_windows(takes)
+    km = _kmeans_windows(takes, windows)
     chance_f1, chance_h = _chance(takes, segs)
     k = len(np.unique(true))
     rows = [
@@ -194,8 +195,7 @@ def penalty_table(values: tuple[float, ...] = (5.0, 6.0, 8.0, 9.0, 10.0, 11.0, 1
 
 def tolerance_table(values: tuple[float, ...] = (0.1, 0.14, 0.17, 0.18, 0.2, 0.23, 0.26, 0.3)) -> str:
     """Kinds across the exercise takes, and across the fifteen pick-and-place recordings, at each tolerance."""
-    from repetitions import adjusted_rand
-
+    adjusted_rand = repetitions.adjusted_rand
     takes = _takes()
     true = np.concatenate([t.labels for t, _, _ in takes])
     segs = _ours(takes)

@@ -64,7 +64,7 @@ def activity_kinds(segmentations: Sequence[Segmentation]) -> list[np.ndarray | N
     if any(s.activities is None for s in segmentations):
         return [None] * len(segmentations)
     poses = [p for s in segmentations for p in s.activities.poses]
-    found = activities.cluster(poses) if poses else np.empty(0, dtype=np.int64)
+    found = activities.cluster(poses)
     return np.split(found, np.cumsum([len(s.activities.poses) for s in segmentations])[:-1])
 
 

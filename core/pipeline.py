@@ -299,9 +299,10 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
     found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail)
+    t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
            _structure(reduction.Z, settings.level, rows, strengths))  # fmt: skip
-    t4 = time.perf_counter()
+    t5 = time.perf_counter()
     return Segmentation(
         **cut,
         cutoff_hz=cutoff,
@@ -310,7 +311,8 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
         settings=settings,
         components=reduction.components,
         explained_variance=reduction.explained,
-        timings={"lowpass": t1 - t0, "pca": t2 - t1, settings.method: t3 - t2, "kinds": t4 - t3, "total": t4 - start},
+        timings={"lowpass": t1 - t0, "pca": t2 - t1, settings.method: t3 - t2, "activities": t4 - t3, "kinds": t5 - t4,
+                 "total": t5 - start},
         trajectory=reduction.Z,
         levels=levels,
         detail=reduction.detail,

@@ -3,7 +3,7 @@ stretches, in one take or many, are the same activity.
 
 A take is read as a sequence of short windows (:data:`WINDOW_S`, every
 1/:data:`RATE_HZ` s), each described by the mean pose and the spread of every
-feature column within it: a bout of one repeated movement keeps both steady
+column within it (the take's principal components, in the pipeline): a bout of one repeated movement keeps both steady
 however long its cycle, and another movement changes them.  The cuts are the
 partition of those windows that costs least, a window's cost being how unlike
 (in a Gaussian kernel, :func:`change_points`) it is to the rest of its

@@ -526,9 +526,37 @@ def write_library(out: Path, names: list[str], core) -> tuple[Path, int] | None:
         bones = dict.fromkeys(bone for bone, _ in min(tuple(columns[i]) for i in held))  # the order it is read in
         skeletons.append({"takes": sorted(takes[i][0] for i in held), "bones": list(bones)})
     library = {"takes": {name: kinds.tolist() for (name, _), kinds in zip(takes, found, strict=True)},
+               "segments": {name: data["segments"] for name, data in takes},  # what stale_library checks
                "kinds": per_kind, "skeletons": skeletons}  # fmt: skip
     atomic_write(out / LIBRARY_JSON, json.dumps(library, indent=2))
     return out / LIBRARY_JSON, len(skeletons)
+
+
+def stale_library(out: Path) -> str | None:
+    """Remove ``library.json`` when it no longer describes the takes' segments (a take it lists was made
+    again with other segments, failed, or is gone), so no file describes segments no take JSON has; returns
+    why it went, or None when it stays (or there is none)."""
+    path = out / LIBRARY_JSON
+    try:
+        library = json.loads(path.read_text())
+    except FileNotFoundError:
+        return None
+    except (OSError, ValueError):
+        library = {}
+    recorded = library.get("segments") if isinstance(library, dict) else None
+    why = None if isinstance(recorded, dict) else "it is of an earlier version"
+    for name in sorted(recorded or {}):
+        try:
+            segments = json.loads((out / f"{name}.json").read_text())["segments"]
+        except (OSError, ValueError, KeyError):
+            why = f"take {printable(name)} is no longer there"
+            break
+        if segments != recorded[name]:
+            why = f"take {printable(name)} was segmented again, into {len(segments)} segments"
+            break
+    if why:
+        path.unlink(missing_ok=True)
+    return why
 
 
 def write_summary(out: Path, rows: dict[str, dict]) -> None:
@@ -640,6 +668,10 @@ def run(args: argparse.Namespace, mocapseg) -> int:
             path, skeletons = library
             apart = f" ({skeletons} skeletons, each with kinds of its own)" if skeletons > 1 else ""
             print(f"mocapseg_batch: kinds of {len(done_takes)} takes{apart} in {path}", flush=True)
+    gone = stale_library(out)
+    if gone:
+        print(f"mocapseg_batch: removed {out / LIBRARY_JSON}: {gone} (run with --library to make it again)",
+              flush=True)  # fmt: skip
     bad = sum(r["status"] == "failed" for r in rows.values())
     seconds = time.perf_counter() - start
     if stop:

@@ -15,6 +15,7 @@ import importlib
 import json
 import math
 import os
+import re
 import signal
 import sys
 import time
@@ -62,7 +63,45 @@ def bvh_header(path: Path) -> tuple[int, float]:
     rows = [line for line in motion[motion.index(next(m for m in motion if "Frame Time:" in m)) + 1 :] if line.strip()]
     if len(rows) < frames:
         raise TakeError(f"truncated: the header promises {frames} frames, the file holds {len(rows)}")
+    check_finite(text)
     return frames, frame_time
+
+
+NOT_FINITE = re.compile(r"nan|inf", re.IGNORECASE)
+
+
+def channels(text: str) -> list[str]:
+    """Each motion column's joint and channel (``LeftUpLeg Zrotation``), from the HIERARCHY section."""
+    names, joint = [], ""
+    for line in text.split("MOTION", 1)[0].splitlines():
+        words = line.split()
+        if words[:1] in (["ROOT"], ["JOINT"]) and len(words) > 1:
+            joint = words[1]
+        elif words[:1] == ["CHANNELS"]:
+            names.extend(f"{joint} {channel}" for channel in words[2:])
+    return names
+
+
+def check_finite(text: str) -> None:
+    """A TakeError naming the first value of the motion that is not a finite number (``nan``, ``inf``), by its
+    line and channel: Blender's importer would put that bone at its rest pose for the frame without a word."""
+    start = text.index("MOTION")
+    if not NOT_FINITE.search(text, start):  # the common case: one scan, no parsing
+        return
+    names = channels(text)
+    first_line = text.count("\n", 0, start) + 1
+    for number, line in enumerate(text[start:].splitlines(), start=first_line):
+        if not NOT_FINITE.search(line) or "Frame" in line:
+            continue
+        for column, word in enumerate(line.split()):
+            try:
+                finite = math.isfinite(float(word))
+            except ValueError:
+                continue
+            if not finite:
+                channel = names[column] if column < len(names) else f"column {column + 1}"
+                raise TakeError(f"line {number}: {channel} is {word}, not a number: fix or remove that frame "
+                                "(Blender's importer would put the bone at its rest pose there)")  # fmt: skip
 
 
 def importer_error(exc: BaseException) -> str:

@@ -35,7 +35,7 @@ def draw_take(seg: Segmentation, path: Path, title: str = "", prefix: str = "pri
     for ax in (top, middle, bottom):
         for c in cuts:
             ax.axvline(c, color="0.3", lw=0.6, alpha=0.5)
-    for i, c in enumerate(cuts.tolist(), start=1):
+    for i, c in enumerate(cuts.tolist(), start=2):  # numbered as the segment each starts
         top.annotate(f"{prefix}{i:03d}", (c, 1.0), xycoords=("data", "axes fraction"), rotation=90,
                      fontsize=6, va="bottom", ha="center", color="0.25")  # fmt: skip
     top.set_ylabel("pose (principal\ncomponents)")

@@ -31,6 +31,9 @@ __all__ = [
 
 #: the scene's ID property listing every marker this add-on made, with pointers to its take's armature and action
 MARKER_RECORDS = markers.RECORDS
+#: the number of the first marker: each marker is numbered as the segment it starts (and the action Split makes
+#: of it), and the first segment starts with the take, at no marker
+FIRST_MARKER = 2
 
 
 def scene_fps(scene: bpy.types.Scene) -> float:
@@ -175,13 +178,15 @@ def write_markers(
 ) -> list[bpy.types.TimelineMarker]:
     """Replace the markers of ``obj``'s take (default: the active object's) with one per boundary.
 
-    Named ``prefix`` + number + the kind of the segment the marker starts (``prim_004_k2``), and at the
-    repetition level its repetition's number in its bout (``prim_004_k1_r3``); other takes' markers and the
-    user's own stay.
+    Named ``prefix`` + the number of the segment the marker starts + that segment's kind (``prim_004_k2``
+    starts the fourth segment, the action Split names ``…_prim004_k2``; the first segment starts with the take
+    and has no marker), and at the repetition level its repetition's number in its bout (``prim_004_k1_r3``);
+    other takes' markers and the user's own stay.
     """
     obj = obj if obj is not None else bpy.context.active_object
     return markers.write(scene, segmentation.boundary_frames.tolist(), prefix, markers.take_of(obj),
-                         marker_labels(segmentation))  # fmt: skip
+                         marker_labels(segmentation), first_number=FIRST_MARKER,
+                         level=segmentation.level)  # fmt: skip
 
 
 def marker_labels(seg: core.Segmentation) -> list[str]:
@@ -213,12 +218,16 @@ def split(
     name_template: str = "{action}_prim{index:03d}_k{kind}",
     start_at_one: bool = False,
     nla: bool = False,
+    kinds_from: core.Segmentation | None = None,
     progress: Callable[[int, int], None] | None = None,
 ) -> split_module.Primitives:
     """One new action per primitive of ``obj``'s action, cut at ``boundaries`` (frames or a Segmentation).
 
     Cut at a Segmentation, the names carry each piece's kind (``{kind}``, and ``{repetition}``), and at the
-    repetition level every loop is a cyclic action over its own frames; cut at frames, the kind is ``x``.
+    repetition level every loop is a cyclic action over its own frames; cut at frames, the kind is ``x``, but
+    with ``kinds_from`` (the detection the frames were edited from: markers the user added, moved or removed)
+    a piece that is one of its segments keeps that segment's kind, repetition and loop, and a piece inside
+    one of them its kind and repetition (a part of a loop is no loop).
 
     Each primitive is a copy of the source trimmed to its frames (modifiers,
     mute, groups, easing, keyframe types and slots come along), with a fake
@@ -229,8 +238,29 @@ def split(
     shortened for the names to fit.  ``progress(done, total)`` follows each
     primitive.
     """
-    return drain(split_steps(obj, boundaries, name_template=name_template, start_at_one=start_at_one, nla=nla),
-                 progress)
+    return drain(split_steps(obj, boundaries, name_template=name_template, start_at_one=start_at_one, nla=nla,
+                             kinds_from=kinds_from), progress)  # fmt: skip
+
+
+def _about(seg: core.Segmentation, pieces: Sequence[tuple[int, int]] | None = None) -> list[dict]:
+    """Per piece (default: ``seg``'s segments) its kind, repetition number and whether it is a loop, from
+    ``seg``: a piece that is one of its segments is that segment; a piece inside one is that segment's part (its
+    kind and repetition, no loop); any other piece (over a cut the user removed) is of no known kind."""
+    loops = [loop and seg.level == "repetition" for loop in seg.loops.tolist()]
+    rows = list(zip(seg.segment_frames, seg.kinds.tolist(), seg.repetitions.tolist(), loops, strict=True))
+    if pieces is None:
+        return [{"kind": k, "repetition": r, "loop": loop} for _, k, r, loop in rows]
+    exact = {span: (k, r, loop) for span, k, r, loop in rows}
+    about = []
+    for a, b in pieces:
+        if (a, b) in exact:
+            k, r, loop = exact[(a, b)]
+            about.append({"kind": k, "repetition": r, "loop": loop})
+            continue
+        inside = next(((k, r) for (s, e), k, r, _ in rows if s <= a and b <= e), None)
+        about.append(split_module.UNKNOWN if inside is None else {"kind": inside[0], "repetition": inside[1],
+                                                                   "loop": False})  # fmt: skip
+    return about
 
 
 def split_steps(
@@ -240,6 +270,7 @@ def split_steps(
     name_template: str = "{action}_prim{index:03d}_k{kind}",
     start_at_one: bool = False,
     nla: bool = False,
+    kinds_from: core.Segmentation | None = None,
 ) -> Generator[tuple[int, int], None, split_module.Primitives]:
     """:func:`split` one primitive per step: yields ``(done, total)``, returns the primitives.
 
@@ -251,10 +282,10 @@ def split_steps(
     about = None
     if isinstance(boundaries, core.Segmentation):
         frames = boundaries.boundary_frames.tolist()
-        about = [{"kind": k, "repetition": r, "loop": loop and boundaries.level == "repetition"}
-                 for k, r, loop in zip(boundaries.kinds.tolist(), boundaries.repetitions.tolist(),
-                                       boundaries.loops.tolist(), strict=True)]  # fmt: skip
+        about = _about(boundaries)
     else:
         frames = list(boundaries)
+        if kinds_from is not None:
+            about = _about(kinds_from, split_module.pieces(frames, first, last))
     return split_module.steps(obj, frames, first=first, last=last, name_template=name_template,
                               start_at_one=start_at_one, nla=nla, about=about)  # fmt: skip

@@ -60,15 +60,20 @@ def replace(obj: bpy.types.Object, seg: core.Segmentation) -> None:
     _cache[obj.session_uid] = (_cache[obj.session_uid][0], seg)
 
 
-def detection_at(obj: bpy.types.Object, frames: list[int]) -> core.Segmentation | None:
-    """``obj``'s kept detection when its boundaries are exactly ``frames`` and its action is the one it
-    plays: what Split names its pieces' kinds after and makes its loops cyclic from; else None."""
+def playing(obj: bpy.types.Object) -> core.Segmentation | None:
+    """``obj``'s kept detection when it was made of the action ``obj`` plays, else None."""
     kept = _cache.get(obj.session_uid)
     action = obj.animation_data.action if obj.animation_data else None
     if kept is None or action is None or kept[0][0] != action.session_uid:
         return None
-    seg = kept[1]
-    return seg if seg.boundary_frames.tolist() == sorted(int(f) for f in frames) else None
+    return kept[1]
+
+
+def detection_at(obj: bpy.types.Object, frames: list[int]) -> core.Segmentation | None:
+    """``obj``'s kept detection when its boundaries are exactly ``frames`` and its action is the one it
+    plays: what Split names its pieces' kinds after and makes its loops cyclic from; else None."""
+    seg = playing(obj)
+    return seg if seg is not None and seg.boundary_frames.tolist() == sorted(int(f) for f in frames) else None
 
 
 def forget() -> None:

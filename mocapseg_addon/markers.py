@@ -31,7 +31,7 @@ MARKER_NAME_LIMIT = 63
 ID_NAME_LIMIT = 255 if bpy.app.version >= (5, 0, 0) else 63
 
 Take = tuple[bpy.types.Object | None, bpy.types.Action | None]
-Record = dict  # name, frame, armature, action
+Record = dict  # name, frame, armature, action, level
 
 
 def take_of(obj: bpy.types.Object | None) -> Take:
@@ -85,9 +85,10 @@ def check_prefix(prefix: str, count: int, label: str = "") -> None:
         )
 
 
-def check_names(prefix: str, labels: list[str]) -> None:
-    """Refuse a prefix that cannot name one marker per label (see :func:`check_prefix`)."""
-    check_prefix(prefix, len(labels), max(labels, key=lambda x: len(x.encode()), default=""))
+def check_names(prefix: str, labels: list[str], first_number: int = 1) -> None:
+    """Refuse a prefix that cannot name one marker per label, numbered from ``first_number`` (see
+    :func:`check_prefix`)."""
+    check_prefix(prefix, len(labels) + first_number - 1, max(labels, key=lambda x: len(x.encode()), default=""))
 
 
 def _mine(record: Record, take: Take | None) -> bool:
@@ -115,18 +116,26 @@ def clear(scene: bpy.types.Scene, take: Take | None = None) -> int:
     return removed
 
 
-def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take, labels: list[str] | None = None) -> list:
-    """Replace ``take``'s markers with one per frame, named ``prefix`` + number (+ its label, when given)."""
+def write(scene: bpy.types.Scene, frames: list[int], prefix: str, take: Take, labels: list[str] | None = None,
+          first_number: int = 1, level: str | None = None) -> list:  # fmt: skip
+    """Replace ``take``'s markers with one per frame, named ``prefix`` + number from ``first_number`` (+ its
+    label, when given), recorded as cuts at ``level`` (what Split checks it is asked for)."""
     labels = labels or [""] * len(frames)
-    check_names(prefix, labels)
+    check_names(prefix, labels, first_number)
     records, _ = _without(scene, load(scene), take)
     made = []
-    for i, (frame, label) in enumerate(zip(frames, labels, strict=True), start=1):
+    for i, (frame, label) in enumerate(zip(frames, labels, strict=True), start=first_number):
         name = f"{prefix}{i:03d}{label}"
         made.append(scene.timeline_markers.new(name, frame=int(frame)))
-        records.append({"name": name, "frame": int(frame), "armature": take[0], "action": take[1]})
+        records.append({"name": name, "frame": int(frame), "armature": take[0], "action": take[1], "level": level})
     save(scene, records)
     return made
+
+
+def level_of(scene: bpy.types.Scene, take: Take) -> str | None:
+    """The level ``take``'s markers were made at (:func:`write`), or None when none of its markers says."""
+    levels = {r.get("level") for r in load(scene) if _owner(r) == take} - {None}
+    return levels.pop() if len(levels) == 1 else None
 
 
 def cuts(scene: bpy.types.Scene, take: Take, prefix: str, first: int, last: int) -> list[int]:

@@ -8,6 +8,7 @@ from .. import core
 from . import api, live, markers
 from .action_io import ActionError, all_fcurves, frame_range
 from .properties import (
+    LABELS,
     MARKER_PREFIX,
     READ_NAMES,
     DetectionProperties,
@@ -228,11 +229,37 @@ class MOCAPSEG_OT_split_action(
         out = {name: self.value(context, name) for name in OutputProperties.__annotations__}
         options = {"name_template": out["name_template"], "start_at_one": out["start_at_one"], "nla": out["nla"]}
         cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
-        self._seg = None
-        # markers as Detect left them: its detection names each piece's kind and makes its loops cyclic
-        at = (live.detection_at(obj, cuts) or cuts) if cuts else None
-        self._run = api.split_steps(obj, at, **options) if cuts else self.detect_then_split(context, options)
+        self._seg = self._recut = None
+        if cuts:
+            self._run = self.split_at_markers(context, obj, cuts, options)
+        else:
+            self._run = self.detect_then_split(context, options)
         self._done, self._total = next(self._run)
+
+    def split_at_markers(self, context: bpy.types.Context, obj: bpy.types.Object, cuts: list[int],
+                         options: dict[str, object]):  # fmt: skip
+        """The split at the take's markers, at the level asked for (*Cut At*, or the operator's own).
+
+        Markers as Detect left them are its detection, which names each piece's kind and makes its loops
+        cyclic; made at another level, they are that detection re-cut at the level asked (the markers rewritten
+        when the split is done).  Markers the user edited keep the kinds of the pieces they leave whole, and
+        are refused when they were made at another level than the one asked."""
+        asked = self.value(context, "level")
+        marked = markers.level_of(context.scene, markers.take_of(obj))
+        exact = live.detection_at(obj, cuts)
+        if marked is not None and marked != asked:
+            if exact is None:
+                raise ActionError(
+                    f"the markers of '{obj.name}' are cuts at {LABELS['level'][marked]} (since edited, or from a "
+                    f"Detect of an earlier session) and Split was asked for {LABELS['level'][asked]}: run Detect, "
+                    f"or set Cut At to {LABELS['level'][marked]} to split at these markers"
+                )
+            exact = self._recut = exact.at(level=asked)
+        if exact is not None:
+            return (yield from api.split_steps(obj, exact, **options))
+        kept = live.playing(obj)
+        kinds_from = kept if kept is not None and kept.level == (marked or kept.level) else None
+        return (yield from api.split_steps(obj, cuts, kinds_from=kinds_from, **options))
 
     def detect_then_split(self, context: bpy.types.Context, options: dict[str, object]):
         """A fresh detection's steps, then the split's at its boundaries (kept for the panel only at the end)."""
@@ -244,12 +271,18 @@ class MOCAPSEG_OT_split_action(
 
     def finish(self, context: bpy.types.Context, actions) -> set[str]:
         obj = context.active_object
-        if self._seg is not None:  # shown, but not kept for the slider: it made no markers to re-cut
+        note = ""
+        if self._recut is not None:  # the take's markers and list now say the level it was split at
+            api.write_markers(context.scene, self._recut, self.value(context, "marker_prefix"), obj)
+            live.replace(obj, self._recut)
+            live.show(context, obj, self._recut, len(actions))
+            note = f" at {LABELS['level'][self._recut.level]} (its markers rewritten at that level)"
+        elif self._seg is not None:  # shown, but not kept for the slider: it made no markers to re-cut
             live.show(context, obj, self._seg, len(actions))
         elif context.window_manager.mocapseg_result.armature_uid == obj.session_uid:
             context.window_manager.mocapseg_result.actions = len(actions)
-        note = " (the source's name shortened to fit Blender's name limit)" if actions.shortened else ""
-        self.report({"INFO"}, f"Made {len(actions)} primitive actions from '{obj.animation_data.action.name}'{note}")
+        note += " (the source's name shortened to fit Blender's name limit)" if actions.shortened else ""
+        self.report({"INFO"}, f"Made {len(actions)} actions from '{obj.animation_data.action.name}'{note}")
         return {"FINISHED"}
 
 
@@ -300,7 +333,7 @@ class MOCAPSEG_OT_group_takes(
             segs = api.group(objs, settings, scene=context.scene, **reading)
             prefix = self.value(context, "marker_prefix")
             for seg in segs:  # every take's names checked before any take's markers change
-                markers.check_names(prefix, api.marker_labels(seg))
+                markers.check_names(prefix, api.marker_labels(seg), api.FIRST_MARKER)
             for obj, seg in zip(objs, segs, strict=True):
                 api.write_markers(context.scene, seg, prefix, obj)
                 live.remember(obj, seg, settings, reading, context.scene)

@@ -71,7 +71,7 @@ class MocapsegPanel:
         col = layout.column(align=True)
         for item in result.primitives[:LISTED]:
             row = col.row(align=True)
-            name = "start" if item.index == 1 else f"{prefix}{item.index - 1:03d}"
+            name = "start" if item.index == 1 else f"{prefix}{item.index:03d}"
             row.operator("mocapseg.jump_to_frame", text=f"{name}  {item.start}").frame = item.start
             row.label(text=f"to {item.end}, {(item.end - item.start) / fps:.2f} s")
             row.label(text="" if item.strength < 0 else f"{item.strength:.0f}°")

@@ -65,6 +65,11 @@ def names(template: str, action: str, pieces: Sequence[tuple[int, int]],
     return made, True
 
 
+def pieces(frames: Sequence[int], first: int, last: int) -> list[tuple[int, int]]:
+    """The ``(start, end)`` frames of the pieces ``frames`` cut ``first``..``last`` into (neighbours share a frame)."""
+    return list(itertools.pairwise([first, *sorted({int(f) for f in frames if first < f < last}), last]))
+
+
 class Primitives(list):
     """The primitive actions made, and whether their names had to be shortened to fit."""
 
@@ -109,15 +114,15 @@ def steps(
     was.  The source itself is never touched.
     """
     source = obj.animation_data.action
-    cuts = sorted({int(f) for f in frames if first < f < last})
-    pieces = list(itertools.pairwise([first, *cuts, last]))
-    if about is None or len(about) != len(pieces):
-        about = [UNKNOWN] * len(pieces)
-    primitive_names, shortened = names(name_template, source.name, pieces, about)
+    spans_cut = pieces(frames, first, last)
+    cuts = [a for a, _ in spans_cut[1:]]
+    if about is None or len(about) != len(spans_cut):
+        about = [UNKNOWN] * len(spans_cut)
+    primitive_names, shortened = names(name_template, source.name, spans_cut, about)
     curves = action_io.all_fcurves(source)
     if not any(len(fc.keyframe_points) for fc in curves):
         raise ActionError(f"action '{source.name}' has no keyframes to split")
-    total = len(curves) + len(pieces)
+    total = len(curves) + len(spans_cut)
     keys = []
     for fc in curves:
         keys.append(action_io.Keys.read(fc))
@@ -144,7 +149,7 @@ def steps(
             fc.keyframe_points.clear()
         fresh = action_io.fresh_key(template_curves[0]) if template_curves else None
         as_added = [k.as_added(fresh) if fresh else frozenset() for k in keys]  # once per curve, not per piece
-        for i, (name, (a, b)) in enumerate(zip(primitive_names, pieces)):
+        for i, (name, (a, b)) in enumerate(zip(primitive_names, spans_cut)):
             action = template.copy()
             action.name = name
             action.use_fake_user = True
@@ -167,7 +172,7 @@ def steps(
         if nla:
             track = obj.animation_data.nla_tracks.new()
             track.name = track_name
-            for action, (a, _) in zip(made, pieces):
+            for action, (a, _) in zip(made, spans_cut):
                 strip = track.strips.new(action.name, int(a), action)
                 if slot_id is not None and hasattr(strip, "action_slot"):
                     strip.action_slot = next(s for s in action.slots if s.identifier == slot_id)

@@ -28,6 +28,16 @@ def run_module(*args: str, env: dict | None = None) -> subprocess.CompletedProce
                           text=True, errors="replace", env=env)  # fmt: skip
 
 
+def with_value(text: str, row: int, column: int, value: str) -> str:
+    """A BVH file's text with one motion value (0-based frame ``row`` and ``column``) replaced by ``value``."""
+    lines = text.splitlines()
+    at = next(i for i, line in enumerate(lines) if line.strip() == "MOTION") + 3 + row
+    words = lines[at].split()
+    words[column] = value
+    lines[at] = " ".join(words)
+    return "\n".join(lines) + "\n"
+
+
 def rows(out: Path) -> dict[str, dict[str, str]]:
     with open(out / "summary.csv", encoding="utf-8") as fh:
         return {r["take"]: r for r in csv.DictReader(fh)}
@@ -53,6 +63,7 @@ def library(tmp_path_factory) -> Path:
     (lib / "garbage.bvh").write_text(text.replace("OFFSET", "OFFSET x y z", 1))
     (lib / "negative.bvh").write_text(re.sub(r"Frame Time:\s*", "Frame Time: -", text, count=1))
     (lib / "empty.bvh").write_text("")
+    (lib / "nan.bvh").write_text(with_value(text, row=100, column=9, value="nan"))  # line 288: LeftUpLeg Zrotation
     os.symlink("loop.bvh", lib / "loop.bvh")  # a symlink loop named like a take
     os.symlink("..", lib / "walks" / "up")  # a folder loop
     shutil.copy(DATA / "13_32.bvh", os.path.join(os.fsencode(lib), os.fsencode(ODD_NAME)))
@@ -92,6 +103,7 @@ def test_each_bad_input_is_its_own_failed_row_with_the_cause(first_run) -> None:
         "negative": "Frame Time -0.0083333 is not a positive number of seconds",
         "loop": "Too many levels of symbolic links",
         "garbage": "Blender's BVH importer failed",
+        "nan": "line 288: LeftUpLeg Zrotation is nan, not a number",
     }
     for name, cause in causes.items():
         assert table[name]["status"] == "failed" and cause in table[name]["error"], table[name]
@@ -428,3 +440,11 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
     assert {k: r["status"] for k, r in rows(out).items()} == {"12_01": "skipped", "12_01_legs": "skipped",
                                                               "131_01": "ok", "131_02": "skipped"}  # fmt: skip
     assert strict(out / "library.json")["takes"] == library["takes"]
+    # a run without --library that segments the takes otherwise leaves no library.json describing the old
+    # segments; one that keeps them leaves it
+    proc = run_module("--jobs", "2", "--level", "repetition", "--out", str(out), str(takes))
+    assert proc.returncode == 0 and strict(out / "library.json")["takes"] == library["takes"], proc.stdout
+    proc = run_module("--jobs", "2", "--level", "primitive", "--out", str(out), str(takes / "131_02.bvh"))
+    assert proc.returncode == 0, proc.stderr
+    assert not (out / "library.json").exists()
+    assert "removed" in proc.stdout and "take 131_02 was segmented again" in proc.stdout

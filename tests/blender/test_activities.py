@@ -24,7 +24,7 @@ def test_cut_at_activities_marks_and_splits_each_activity_from_the_cache_and_lea
     assert want.boundaries.size >= 2  # runs of jumps, the turns between them
     got = sorted(markers(fresh), key=lambda m: m[1])
     assert [f for _, f in got] == (want.boundaries + first).tolist()
-    assert [n for n, _ in got] == [f"prim_{i:03d}_k{k}" for i, k in enumerate(want.kinds[1:].tolist(), start=1)]
+    assert [n for n, _ in got] == [f"prim_{i:03d}_k{k}" for i, k in enumerate(want.kinds[1:].tolist(), start=2)]
     result = bpy.context.window_manager.mocapseg_result
     assert result.level == "activity" and len(result.primitives) == len(want.segments)
     made = ext.mocapseg_addon.api.split(obj, want)

@@ -124,9 +124,24 @@ def test_markers_are_core_segment_of_the_same_features(ext, fresh, name: str, op
     np.testing.assert_array_equal(got, expected)
     want = ext.core.segment(features, scene_fps(fresh)).kinds
     names = [m.name for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)][:2]
-    assert names == [f"prim_001_k{want[1]}", f"prim_002_k{want[2]}"]  # the number, and the kind it starts
+    assert names == [f"prim_002_k{want[1]}", f"prim_003_k{want[2]}"]  # the segment it starts, and its kind
     result = bpy.context.window_manager.mocapseg_result
     assert (result.armature, result.boundaries) == (obj.name, len(got))
+
+
+def test_each_marker_starts_the_action_of_its_number(ext, fresh) -> None:
+    """Marker ``prim_004_k…`` is where the action ``…_prim004_k…`` starts, at every level."""
+    obj = import_bvh("01_01.bvh")  # jumps in runs, turns between them: pieces at every level
+    for level in ("primitive", "repetition", "activity"):
+        fresh.mocapseg.level = level
+        assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+        assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+        starts = {int(re.search(r"_prim(\d+)", a.name)[1]): round(a.frame_range[0])
+                  for a in ext.mocapseg_addon.split.made_from(obj.animation_data.action)}  # fmt: skip
+        marked = {int(re.match(r"prim_(\d+)", m.name)[1]): m.frame for m in fresh.timeline_markers}
+        assert len(starts) == len(marked) + 1 >= 2, level
+        assert marked == {n: f for n, f in starts.items() if n != 1}, level
+        assert starts[1] == round(obj.animation_data.action.frame_range[0])
 
 
 def test_orders_in_the_files_reach_blender(fresh) -> None:

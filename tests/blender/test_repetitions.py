@@ -20,7 +20,7 @@ def test_cut_at_repetitions_comes_from_the_cache_and_names_kinds_and_repetitions
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
     prims = ext.core.segment(features, scene_fps(fresh))
     names = [n for n, _ in sorted(markers(fresh), key=lambda m: m[1])]
-    assert names == [f"prim_{i:03d}_k{k}" for i, k in enumerate(prims.kinds[1:].tolist(), start=1)]
+    assert names == [f"prim_{i:03d}_k{k}" for i, k in enumerate(prims.kinds[1:].tolist(), start=2)]
     fresh.mocapseg.level = "repetition"
     assert len(reads) == 1  # the level switch read no F-curve
     want = prims.at(level="repetition")
@@ -110,3 +110,61 @@ def test_group_takes_gives_one_skeleton_one_set_of_kinds_and_refuses_another(ext
     fresh.mocapseg.bones = "SELECTED"
     assert bpy.ops.mocapseg.group_takes() == {"FINISHED"}
     assert {r["armature"].name for r in fresh["mocapseg_marker_records"]} >= {first.name, other.name}
+
+
+def test_split_cuts_each_take_at_the_level_asked_whatever_level_its_markers_were_made_at(ext, fresh) -> None:
+    """Two takes detected at Primitives; Cut At moved to Repetitions with A active re-cuts A only; splitting B
+    then cuts B at Repetitions too, and B's markers and the panel's list say so."""
+    a, b = import_bvh("12_01.bvh"), import_bvh("12_01.bvh")
+    for obj in (a, b):
+        bpy.context.view_layer.objects.active = obj
+        assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    bpy.context.view_layer.objects.active = a
+    fresh.mocapseg.level = "repetition"
+    want = ext.mocapseg_addon.api.segment(b, level="repetition")
+    assert want.boundaries.size < ext.mocapseg_addon.api.segment(b).boundaries.size
+    bpy.context.view_layer.objects.active = b
+    assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+    made = ext.mocapseg_addon.split.made_from(b.animation_data.action)
+    assert len(made) == len(want.segments)
+    mine = sorted(r["frame"] for r in fresh["mocapseg_marker_records"] if r["armature"] == b)
+    assert mine == want.boundary_frames.tolist()
+    assert {r["level"] for r in fresh["mocapseg_marker_records"] if r["armature"] == b} == {"repetition"}
+    result = bpy.context.window_manager.mocapseg_result
+    assert (result.armature, result.level, len(result.primitives)) == (b.name, "repetition", len(want.segments))
+    # asked by the operator itself, the other way round
+    assert bpy.ops.mocapseg.split_action(level="primitive") == {"FINISHED"}
+    assert len(ext.mocapseg_addon.split.made_from(b.animation_data.action)) == len(want.at(level="primitive").segments)
+
+
+def test_markers_edited_at_another_level_than_asked_are_refused_and_nothing_changes(ext, fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    fresh.timeline_markers.new("prim_extra", frame=sorted(m.frame for m in fresh.timeline_markers)[0] + 3)
+    before = markers(fresh)
+    with pytest.raises(RuntimeError, match=r"are cuts at Primitives.*asked for Repetitions"):
+        bpy.ops.mocapseg.split_action(level="repetition")
+    assert markers(fresh) == before
+    assert ext.mocapseg_addon.split.made_from(obj.animation_data.action) == []
+
+
+def test_a_marker_of_the_users_keeps_the_kinds_and_loops_of_the_pieces_it_leaves_whole(ext, fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    fresh.mocapseg.level = "repetition"
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    seg = ext.mocapseg_addon.api.segment(obj, level="repetition")
+    loops = [i for i, loop in enumerate(seg.loops.tolist()) if loop]
+    assert len(loops) >= 2
+    a, b = seg.segment_frames[loops[0]]
+    fresh.timeline_markers.new("prim_mine", frame=(a + b) // 2)  # the user's cut inside the first loop
+    assert bpy.ops.mocapseg.split_action() == {"FINISHED"}
+    made = sorted(ext.mocapseg_addon.split.made_from(obj.animation_data.action), key=lambda x: x.frame_range[0])
+    assert len(made) == len(seg.segments) + 1
+    spans = {(round(x.frame_range[0]), round(x.frame_range[1])): x for x in made}
+    for i, ((s, e), kind, loop) in enumerate(zip(seg.segment_frames, seg.kinds.tolist(), seg.loops.tolist())):
+        if i == loops[0]:
+            continue
+        piece = spans[(s, e)]
+        assert piece.name.endswith(f"_k{kind}") and piece.use_cyclic == loop
+    halves = [spans[(a, (a + b) // 2)], spans[((a + b) // 2, b)]]
+    assert all(h.name.endswith(f"_k{seg.kinds[loops[0]]}") and not h.use_cyclic for h in halves)

@@ -127,7 +127,7 @@ class Takes(RuleBasedStateMachine):
         seg = self.api.segment(take.obj, bones=panel.bones, include_root_location=panel.include_root_location,
                                fps=panel.fps, **fields)  # fmt: skip
         labelled = zip(seg.boundary_frames.tolist(), self.api.marker_labels(seg), strict=True)
-        return [(f"{PREFIX}{i:03d}{label}", int(f)) for i, (f, label) in enumerate(labelled, start=1)]
+        return [(f"{PREFIX}{i:03d}{label}", int(f)) for i, (f, label) in enumerate(labelled, start=2)]
 
     def slider_moved(self) -> None:
         """The panel re-cuts the active take's Detect when it still describes the take, else changes nothing."""

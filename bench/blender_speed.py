@@ -8,7 +8,8 @@ and imported with Blender's BVH importer.  Timed, median of 5 runs:
 read + detect + write markers (``api.segment`` + ``api.write_markers``), the
 read alone with ``foreach_get`` against ``FCurve.evaluate`` per frame, and a
 split into 100 primitive actions (``api.split``), and the panel's Granularity and
-Minimum Length sliders re-cutting the detection (markers rewritten from the cached levels).
+Minimum Length sliders re-cutting the detection (markers rewritten from the cached levels); then, on
+takes of 6,250 and 25,000 frames, the panel's Detect against one Granularity move.
 """
 
 from __future__ import annotations
@@ -29,12 +30,35 @@ ROOT = Path(__file__).resolve().parents[1]
 FRAMES = 6250
 
 
-def long_take(path: Path) -> None:
+def long_take(path: Path, frames: int | None = None) -> None:
+    frames = frames or FRAMES
     text = (ROOT / "tests" / "data" / "01_01.bvh").read_text()
     head, _, motion = text.partition("MOTION")
     lines = [line for line in motion.strip().splitlines()[2:] if line.strip()]
-    rows = (lines * (FRAMES // len(lines) + 1))[:FRAMES]
-    path.write_text(f"{head}MOTION\nFrames: {FRAMES}\nFrame Time: 0.0083333\n" + "\n".join(rows) + "\n")
+    rows = (lines * (frames // len(lines) + 1))[:frames]
+    path.write_text(f"{head}MOTION\nFrames: {frames}\nFrame Time: 0.0083333\n" + "\n".join(rows) + "\n")
+
+
+def slider_figures(frames: int) -> None:
+    """The panel's Detect and a Granularity move on a take of ``frames`` frames, the move as a share of Detect."""
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "long.bvh"
+        long_take(path, frames)
+        bpy.ops.wm.read_homefile(use_empty=True)
+        t0 = time.perf_counter()
+        bpy.ops.import_anim.bvh(filepath=str(path), update_scene_fps=True)
+        imported = time.perf_counter() - t0
+    scene = bpy.context.scene
+    detect = median(bpy.ops.mocapseg.detect_boundaries, 3)
+    angles = iter([60.0, 120.0] * 50)
+
+    def slide() -> None:
+        scene.mocapseg.merge_angle = next(angles)
+
+    move = median(slide, 21)
+    assert not bpy.context.window_manager.mocapseg_result.note  # every move re-cut
+    print(f"{frames} frames: import {imported:.2f} s, Detect (operator) {detect:.3f} s, a Granularity move "
+          f"{move * 1e3:.1f} ms = {move / detect:.3f} x Detect")  # fmt: skip
 
 
 def median(fn, repeats: int = 5) -> float:
@@ -134,6 +158,8 @@ def main() -> None:
         f"slider (markers re-cut from the cached levels): Granularity {median(slide_angle, 21) * 1e3:.1f} ms, "
         f"Minimum Length {median(slide_length, 21) * 1e3:.1f} ms"
     )
+    for frames in (6250, 25000):  # a move against Detect of the same take, in the same run
+        slider_figures(frames)
 
 
 if __name__ == "__main__":

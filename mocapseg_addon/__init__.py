@@ -2,9 +2,9 @@
 
 from __future__ import annotations
 
-from . import operators, panels, properties
+from . import live, operators, panels, properties
 
-_modules = (properties, operators, panels)
+_modules = (live, properties, operators, panels)
 
 
 def register() -> None:

@@ -10,7 +10,17 @@ but the granularity, the same frame rate, and the same keys and bones read
 samples them).  Otherwise the slider changes nothing and the panel says why
 (``MocapsegResult.note``); it never raises into Blender's property update.
 A Split's own detection is not Detect's, and is never re-cut into markers.
+
+Copying every key out is most of what a move would cost (it grows with the
+take), so a move copies them only when Blender's dependency graph updated the
+take's action, armature or object since they were last checked (an edit in
+any editor, ``FCurve.update()``, a key inserted or removed, an undo); else it
+reads each curve's outline (its key count, first and last key and modifiers:
+what changes without the graph hearing of it).
 """
+
+import itertools
+from dataclasses import dataclass
 
 import bpy
 
@@ -25,14 +35,67 @@ AFTER_THE_FACT = ("merge_angle", "min_length", "level")
 #: what a cached detection was made from, in the order the slider reports a change
 KEY_PARTS = ("action", "settings", "reading", "frame rate", "keys or bones")
 
-#: armature (``session_uid``: the same object across renames and undo) -> (what Detect read, its detection)
-_cache: dict[int, tuple[tuple, core.Segmentation]] = {}
 
 
-def _key(obj: bpy.types.Object, settings: core.Settings, reading: dict, scene: bpy.types.Scene) -> tuple:
+@dataclass
+class _Kept:
+    """A Detect kept for the slider: what it read (:func:`_key`), the detection, the outline of its curves
+    (:func:`_key` without the keys) and the dependency graph's update count when its keys were last checked."""
+
+    key: tuple
+    seg: core.Segmentation
+    outline: int
+    checked: int
+
+
+#: armature (``session_uid``: the same object across renames and undo) -> its kept Detect
+_cache: dict[int, _Kept] = {}
+#: the dependency graph's updates, counted; and per action, armature or object (``session_uid``) the count at
+#: the last update that named it
+_updates = itertools.count(1)
+_touched: dict[int, int] = {}
+_now = [0]
+
+
+@bpy.app.handlers.persistent
+def noticed(scene: bpy.types.Scene, depsgraph: bpy.types.Depsgraph) -> None:
+    """``depsgraph_update_post``: note which actions, armatures and objects Blender updated."""
+    _now[0] = count = next(_updates)
+    for update in depsgraph.updates:
+        block = update.id.original
+        if isinstance(block, bpy.types.Action | bpy.types.Object | bpy.types.Armature):
+            _touched[block.session_uid] = count
+
+
+def _settle() -> int:
+    """Have Blender evaluate what is pending (so the edits of a script are noticed too); the update count."""
+    view_layer = bpy.context.view_layer
+    if view_layer is not None:
+        view_layer.update()
+    return _now[0]
+
+
+def _edited_since(obj: bpy.types.Object, count: int) -> bool:
+    """Whether the dependency graph updated ``obj``, its armature or its action after update ``count``."""
+    action = obj.animation_data.action if obj.animation_data else None
+    blocks = (obj, obj.data, action)
+    return any(_touched.get(b.session_uid, 0) > count for b in blocks if b is not None)
+
+
+def register() -> None:
+    bpy.app.handlers.depsgraph_update_post.append(noticed)
+
+
+def unregister() -> None:
+    if noticed in bpy.app.handlers.depsgraph_update_post:
+        bpy.app.handlers.depsgraph_update_post.remove(noticed)
+
+
+def _key(obj: bpy.types.Object, settings: core.Settings, reading: dict, scene: bpy.types.Scene,
+         keys: bool = True) -> tuple:  # fmt: skip
     action = obj.animation_data.action if obj.animation_data else None
     fixed = {k: v for k, v in settings.to_dict().items() if k not in AFTER_THE_FACT}
-    prints = pose_features.fingerprint(obj, bones=reading["bones"],
+    prints = pose_features.fingerprint(obj, bones=reading["bones"], keys=keys,
                                        include_root_location=reading["include_root_location"])  # fmt: skip
     return (
         action.session_uid if action else None,
@@ -46,27 +109,29 @@ def _key(obj: bpy.types.Object, settings: core.Settings, reading: dict, scene: b
 def remember(obj: bpy.types.Object, seg: core.Segmentation, settings: core.Settings, reading: dict,
              scene: bpy.types.Scene) -> None:  # fmt: skip
     """Keep Detect's detection of ``obj`` for the slider, with what it was made from."""
-    _cache[obj.session_uid] = (_key(obj, settings, reading, scene), seg)
+    checked = _settle()
+    outline = _key(obj, settings, reading, scene, keys=False)[-1]
+    _cache[obj.session_uid] = _Kept(_key(obj, settings, reading, scene), seg, outline, checked)
 
 
 def kept(obj: bpy.types.Object) -> core.Segmentation | None:
     """``obj``'s kept detection, or None."""
     entry = _cache.get(obj.session_uid)
-    return entry[1] if entry else None
+    return entry.seg if entry else None
 
 
 def replace(obj: bpy.types.Object, seg: core.Segmentation) -> None:
     """Keep ``seg`` in place of ``obj``'s detection (the same take, cut or grouped differently)."""
-    _cache[obj.session_uid] = (_cache[obj.session_uid][0], seg)
+    _cache[obj.session_uid].seg = seg
 
 
 def playing(obj: bpy.types.Object) -> core.Segmentation | None:
     """``obj``'s kept detection when it was made of the action ``obj`` plays, else None."""
     kept = _cache.get(obj.session_uid)
     action = obj.animation_data.action if obj.animation_data else None
-    if kept is None or action is None or kept[0][0] != action.session_uid:
+    if kept is None or action is None or kept.key[0] != action.session_uid:
         return None
-    return kept[1]
+    return kept.seg
 
 
 def detection_at(obj: bpy.types.Object, frames: list[int]) -> core.Segmentation | None:
@@ -92,14 +157,21 @@ def recut(obj: bpy.types.Object | None, group: bpy.types.PropertyGroup, scene: b
     except ValueError as exc:
         raise ActionError(str(exc)) from None
     reading = {name: getattr(group, name) for name in READ_NAMES}
-    made_from, seg = _cache[obj.session_uid]
-    now = _key(obj, settings, reading, scene)
-    changed = [part for part, a, b in zip(KEY_PARTS, made_from, now) if a != b]
+    entry = _cache[obj.session_uid]
+    count = _settle()
+    now = _key(obj, settings, reading, scene, keys=False)
+    changed = [part for part, a, b in zip(KEY_PARTS[:-1], entry.key, now) if a != b]
+    if not changed and now[-1] != entry.outline:
+        changed = [KEY_PARTS[-1]]
+    elif not changed and _edited_since(obj, entry.checked):  # the graph heard of an edit: compare every key
+        if _key(obj, settings, reading, scene)[-1] != entry.key[-1]:
+            changed = [KEY_PARTS[-1]]
+        else:
+            entry.checked = count
     if changed:
         raise ActionError(f"the {' and '.join(changed)} of '{obj.name}' changed since its Detect: run Detect again")
-    seg = seg.at(**{name: getattr(settings, name) for name in AFTER_THE_FACT})
+    entry.seg = seg = entry.seg.at(**{name: getattr(settings, name) for name in AFTER_THE_FACT})
     api.write_markers(scene, seg, group.marker_prefix, obj)
-    _cache[obj.session_uid] = (made_from, seg)
     return seg
 
 

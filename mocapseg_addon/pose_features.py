@@ -255,13 +255,30 @@ def _digest_curve(h: _Checksum, fc: bpy.types.FCurve, frames: np.ndarray) -> Non
                 h.update(repr(tuple(value) if getattr(prop, "is_array", False) else value).encode())
 
 
-def fingerprint(obj: bpy.types.Object, *, bones: str = "ALL", include_root_location: bool = False) -> int:
+def _digest_outline(h: _Checksum, fc: bpy.types.FCurve) -> None:
+    """What can change of ``fc`` without Blender's dependency graph hearing of it, read without copying its keys:
+    how many keys, the first and the last, and its modifiers (adding one tags nothing)."""
+    kp = fc.keyframe_points
+    ends = (tuple(kp[0].co), tuple(kp[len(kp) - 1].co)) if len(kp) else ()
+    h.update(f"{fc.data_path}[{fc.array_index}] {len(kp)} {fc.extrapolation} {ends}".encode())
+    for mod in fc.modifiers:
+        for prop in mod.bl_rna.properties:
+            if prop.type in {"BOOLEAN", "INT", "FLOAT", "STRING", "ENUM"} and prop.identifier != "rna_type":
+                value = getattr(mod, prop.identifier)
+                h.update(repr(tuple(value) if getattr(prop, "is_array", False) else value).encode())
+
+
+def fingerprint(obj: bpy.types.Object, *, bones: str = "ALL", include_root_location: bool = False,
+                keys: bool = True) -> int:  # fmt: skip
     """A digest of everything :func:`read_steps` would read: which bones (and so the bone selection), their
     modes, their curves' keys and the current values standing in for missing channels.
 
     A cached detection describes the take only while this is unchanged.  It
     copies the keys out (``foreach_get``: most of its cost, about 20 ms on a
-    6,250-frame, 96-curve take), never samples a curve.
+    6,250-frame, 96-curve take), never samples a curve.  With ``keys`` False it
+    reads of each curve only its outline (:func:`_digest_outline`, a
+    millisecond): what the slider checks while the dependency graph reports no
+    edit of the take (:mod:`.live`).
     """
     plan = _plan(obj, bones, include_root_location)
     h = _Checksum()
@@ -272,5 +289,8 @@ def fingerprint(obj: bpy.types.Object, *, bones: str = "ALL", include_root_locat
     for name, mode, current, count, channels in parts:
         h.update(f"{name}\0{mode}\0{[current[i] for i in range(count) if i not in channels]}".encode())
         for i in sorted(channels):
-            _digest_curve(h, channels[i], plan.frames)
+            if keys:
+                _digest_curve(h, channels[i], plan.frames)
+            else:
+                _digest_outline(h, channels[i])
     return h.value

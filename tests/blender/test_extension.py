@@ -441,6 +441,44 @@ def test_the_granularity_slider_recuts_the_cached_detection_without_reading_the_
     assert len(reads) == 2
 
 
+def _edit_one_value(fc) -> None:
+    kp = fc.keyframe_points
+    kp[len(kp) // 2].co.y += 0.3
+
+
+def _edit_by_foreach_set(fc) -> None:
+    kp = fc.keyframe_points
+    co = np.empty(2 * len(kp), dtype=np.float32)
+    kp.foreach_get("co", co)
+    co[len(kp) | 1] += 0.3  # a value in the middle of the take
+    kp.foreach_set("co", co)
+    fc.update()
+
+
+def _add_a_modifier(fc) -> None:
+    fc.modifiers.new("NOISE").strength = 0.5
+
+
+def _delete_a_middle_key(fc) -> None:
+    kp = fc.keyframe_points
+    kp.remove(kp[len(kp) // 2])
+
+
+@pytest.mark.parametrize("edit", [_edit_one_value, _edit_by_foreach_set, _add_a_modifier, _delete_a_middle_key])
+def test_the_slider_notices_an_edit_of_one_key_in_the_middle_of_the_take(ext, fresh, edit) -> None:
+    """A move checks the keys only when Blender's dependency graph heard of an edit, and the outline of every
+    curve always: an edit of one key, by any of the ways a script makes one, stops the re-cut."""
+    obj = import_bvh("131_03.bvh")
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    fresh.mocapseg.merge_angle = 60.0  # a first move, re-cut
+    before = markers(fresh)
+    assert bpy.context.window_manager.mocapseg_result.note == ""
+    edit(next(fc for fc in fcurves(obj) if fc.data_path.endswith("rotation_euler")))
+    fresh.mocapseg.merge_angle = 120.0
+    assert markers(fresh) == before
+    assert "keys or bones" in bpy.context.window_manager.mocapseg_result.note
+
+
 # --- takes side by side, names, faithful splits ------------------------------------------------
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from test_extension import reference_features, scene_fps
 
-from blender_helpers import count_reads, import_bvh, markers, select_owner
+from blender_helpers import count_reads, import_bvh, key_snapshot, markers, select_owner
 from testdata import DATA, with_legs_swapped
 
 
@@ -168,3 +168,31 @@ def test_a_marker_of_the_users_keeps_the_kinds_and_loops_of_the_pieces_it_leaves
         assert piece.name.endswith(f"_k{kind}") and piece.use_cyclic == loop
     halves = [spans[(a, (a + b) // 2)], spans[((a + b) // 2, b)]]
     assert all(h.name.endswith(f"_k{seg.kinds[loops[0]]}") and not h.use_cyclic for h in halves)
+
+
+def clips_read_back(path, importer) -> list[str]:
+    """The actions Blender's own importer makes of an exported file, in an empty scene."""
+    bpy.ops.wm.read_homefile(use_empty=True)
+    importer(filepath=str(path))
+    return sorted(a.name for a in bpy.data.actions)
+
+
+def test_after_split_with_nla_strips_the_exports_the_readme_names_give_one_clip_per_piece(ext, fresh, tmp_path):
+    """The quick start's export step as written: FBX with *All Actions* unticked gives one clip per piece; glTF's
+    defaults give every piece and the source too (as the README says), the source action staying as it was."""
+    obj = import_bvh("12_01.bvh")
+    keys = key_snapshot(obj)
+    fresh.mocapseg.level = "repetition"
+    assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
+    assert bpy.ops.mocapseg.split_action(nla=True) == {"FINISHED"}
+    pieces = sorted(a.name for a in ext.mocapseg_addon.split.made_from(obj.animation_data.action))
+    source = obj.animation_data.action.name
+    assert len(pieces) >= 3
+    assert bpy.ops.export_scene.fbx(filepath=str(tmp_path / "take.fbx"), bake_anim_use_all_actions=False)
+    assert bpy.ops.export_scene.gltf(filepath=str(tmp_path / "take.gltf"), export_format="GLTF_SEPARATE")
+    assert key_snapshot(obj).keys() == keys.keys() and all((key_snapshot(obj)[k] == v).all() for k, v in keys.items())
+    fbx = clips_read_back(tmp_path / "take.fbx", bpy.ops.import_scene.fbx)
+    assert len(fbx) == len(pieces) and all(any(p in name for p in pieces) for name in fbx), fbx
+    gltf = clips_read_back(tmp_path / "take.gltf", bpy.ops.import_scene.gltf)
+    whole = [name for name in gltf if not any(p in name for p in pieces)]
+    assert len(gltf) == len(pieces) + 1 and len(whole) == 1 and whole[0].startswith(source), gltf

@@ -314,6 +314,8 @@ def up_to_date(take: Take, paths: dict[str, Path], options: dict, version: str) 
     data = json.loads(paths["json"].read_text())
     if "library" in data and not {"columns", "centre"} <= data["library"].keys():
         return False  # a library record of an earlier version, without its skeleton or where it lies
+    if "library" in data and data.get("level") == "activity" and "poses" not in data["library"]:
+        return False  # nor its activities' poses
     return data.get("input") == take.record and data.get("options") == options and data.get("version") == version
 
 
@@ -505,6 +507,16 @@ def write_library(out: Path, names: list[str], core) -> tuple[Path, int] | None:
              for _, d in takes]  # fmt: skip
     columns = [[tuple(c) for c in d["library"]["columns"]] for _, d in takes]  # each column's bone and channel
     found, shared, skeleton = grouping.by_skeleton(parts, columns, takes[0][1]["library"]["variance"])
+    level = takes[0][1]["level"]
+    if level == "activity":  # kinds of activity from their poses, as Group Takes gives them
+        found = grouping.activity_kinds_by_skeleton([d["library"]["poses"] for _, d in takes], columns)
+    elif level == "repetition":  # a take's kinds of repetition stay what its JSON says, numbered across takes
+        fresh = 1 + max((int(k.max()) for k in found if len(k)), default=-1)
+        kept = []
+        for (_, data), kinds in zip(takes, found, strict=True):
+            kept.append(grouping.keeping_own(kinds, data["kinds"], fresh))
+            fresh = max(fresh, 1 + int(kept[-1].max()) if len(kept[-1]) else fresh)
+        found = kept
     members: dict[int, list[tuple[str, int, np.ndarray, list[int]]]] = {}
     for (name, data), kinds, P in zip(takes, found, shared, strict=True):
         for j, k in enumerate(kinds.tolist()):

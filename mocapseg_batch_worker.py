@@ -198,6 +198,8 @@ def take(job: dict, mocapseg) -> dict:
             "variance": seg.settings.variance, "centre": centre.tolist(),
             "columns": [list(c) for c in columns],  # each feature column's bone and channel: its skeleton
         }  # fmt: skip
+        if seg.level == "activity":  # what activities are grouped by: their poses, as Group Takes groups them
+            summary["library"]["poses"] = [p.tolist() for p in core.activities.sampled(list(seg.activities.poses))]
     if job["plots"]:
         try:
             plot = importlib.import_module(f"{mocapseg.__name__}.dev.plot")

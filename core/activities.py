@@ -137,6 +137,12 @@ def _energy(A: np.ndarray, B: np.ndarray, within_a: float, within_b: float) -> f
 MOST_POSES = 64
 
 
+def sampled(poses: list[np.ndarray]) -> list[np.ndarray]:
+    """At most :data:`MOST_POSES` of each activity's poses, evenly spaced: all :func:`cluster` reads of them (so
+    a batch can keep only these, and cluster them again with another take's)."""
+    return [p[np.linspace(0, len(p) - 1, min(len(p), MOST_POSES)).round().astype(int)] for p in poses]
+
+
 def cluster(poses: list[np.ndarray], tolerance: float | None = None) -> np.ndarray:
     """Kinds (from 0, in order of first appearance) of activities given as sets of poses: average linkage of
     their :func:`energy` (over at most :data:`MOST_POSES` of each), cut at ``tolerance`` (default
@@ -145,7 +151,7 @@ def cluster(poses: list[np.ndarray], tolerance: float | None = None) -> np.ndarr
     n = len(poses)
     if n <= 1:
         return np.zeros(n, dtype=np.int64)
-    sets = [p[np.linspace(0, len(p) - 1, min(len(p), MOST_POSES)).round().astype(int)] for p in poses]
+    sets = sampled(poses)
     within = [float(cdist(p, p).mean()) for p in sets]
     D = np.zeros((n, n))
     for i in range(n):

@@ -68,6 +68,27 @@ def activity_kinds(segmentations: Sequence[Segmentation]) -> list[np.ndarray | N
     return np.split(found, np.cumsum([len(s.activities.poses) for s in segmentations])[:-1])
 
 
+def keeping_own(found: np.ndarray, own: np.ndarray, fresh: int) -> np.ndarray:
+    """A take's kinds across takes (``found``) made to keep its own (``own``): the segments of one own kind
+    all take the kind across takes most of them hold (ties: the smaller), and an own kind whose kind across
+    takes another of the take's own kinds took first (the one with more segments) takes a new one, numbered
+    from ``fresh``.  So a library never parts what the take's own kinds join, nor joins what they part: the
+    take's JSON and the library say the same of it."""
+    found, own = np.asarray(found, dtype=np.int64), np.asarray(own, dtype=np.int64)
+    out = found.copy()
+    taken: set[int] = set()
+    counts = Counter(own.tolist())
+    for k in sorted(counts, key=lambda k: (-counts[k], k)):
+        mine = own == k
+        held = Counter(found[mine].tolist())
+        best = min(held, key=lambda x: (-held[x], x))
+        if best in taken:
+            best, fresh = fresh, fresh + 1
+        taken.add(best)
+        out[mine] = best
+    return out
+
+
 def group_paths(parts: Sequence[Part], variance: float, tolerance: float | None = None) -> list[np.ndarray]:
     """:func:`group` from what each take keeps of itself (:data:`Part`, :func:`part`), so a batch can group
     takes it segmented one by one, elsewhere."""
@@ -104,16 +125,11 @@ def by_skeleton(
     and each is read in the order of its takes' smallest labelling, so nothing depends on the order of the
     takes."""
     labels = [tuple(c) for c in columns]
-    members: dict[tuple, list[int]] = {}
-    for i, c in enumerate(labels):
-        members.setdefault(tuple(sorted(c)), []).append(i)
     out: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * len(parts)
     shared: list[np.ndarray] = [np.empty((0, 0))] * len(parts)
     skeleton = [0] * len(parts)
     offset = 0
-    for number, key in enumerate(sorted(members)):
-        takes = members[key]
-        order = min(labels[i] for i in takes)
+    for number, (takes, order) in enumerate(skeletons(labels)):
         aligned = []
         for i in takes:  # each take's components and mean pose over the columns in ``order``
             inner, basis, P, centre = parts[i]
@@ -125,6 +141,33 @@ def by_skeleton(
             out[i], shared[i], skeleton[i] = k + offset, p, number
         offset += 1 + max((int(k.max()) for k in found if len(k)), default=-1)
     return out, shared, skeleton
+
+
+def skeletons(columns: Sequence[Sequence[Hashable]]) -> list[tuple[list[int], tuple]]:
+    """The takes of each skeleton (those whose ``columns`` hold the same labels, in any order) and the order its
+    columns are read in (its takes' smallest labelling), skeletons in the order of their sorted labels."""
+    labels = [tuple(c) for c in columns]
+    members: dict[tuple, list[int]] = {}
+    for i, c in enumerate(labels):
+        members.setdefault(tuple(sorted(c)), []).append(i)
+    return [(members[key], min(labels[i] for i in members[key])) for key in sorted(members)]
+
+
+def activity_kinds_by_skeleton(poses: Sequence[Sequence[np.ndarray]],
+                               columns: Sequence[Sequence[Hashable]]) -> list[np.ndarray]:  # fmt: skip
+    """:func:`activity_kinds` for takes given by their activities' poses (every feature column; a batch keeps
+    :func:`core.activities.sampled`) and their columns' labels: the activities of one skeleton's takes are
+    given one set of kinds, as *Group Takes* gives them; two skeletons never share a kind."""
+    labels = [tuple(c) for c in columns]
+    out: list[np.ndarray] = [np.empty(0, dtype=np.int64)] * len(poses)
+    offset = 0
+    for takes, order in skeletons(labels):
+        aligned = [[np.asarray(p, dtype=float)[:, in_order(labels[i], order)] for p in poses[i]] for i in takes]
+        found = activities.cluster([p for mine in aligned for p in mine]) + offset
+        for i, k in zip(takes, np.split(found, np.cumsum([len(m) for m in aligned])[:-1]), strict=True):
+            out[i] = k
+        offset = 1 + max(offset - 1, int(found.max()) if len(found) else -1)
+    return out
 
 
 def in_order(labels: Sequence[Hashable], order: Sequence[Hashable]) -> list[int]:

@@ -423,6 +423,10 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
     assert not set(library["takes"]["12_01"]) & set(library["takes"]["131_01"] + library["takes"]["131_02"])
     for kind in library["kinds"]:
         assert set(kind["takes"]) <= set(library["skeletons"][kind["skeleton"]]["takes"])
+    # the library says of each take what its JSON says: the segments one kind there are one kind here
+    for name, kinds in library["takes"].items():
+        own = strict(out / f"{name}.json")["kinds"]
+        assert len(set(zip(own, kinds))) == len(set(own)) == len(set(kinds)), (name, own, kinds)
     sizes = {name: len(strict(out / f"{name}.json")["segments"]) for name in library["takes"]}
     assert {k: len(v) for k, v in library["takes"].items()} == sizes
     assert sum(k["count"] for k in library["kinds"]) == sum(sizes.values())
@@ -440,6 +444,16 @@ def test_repetitions_and_a_library_of_kinds_across_the_run(tmp_path) -> None:
     assert {k: r["status"] for k, r in rows(out).items()} == {"12_01": "skipped", "12_01_legs": "skipped",
                                                               "131_01": "ok", "131_02": "skipped"}  # fmt: skip
     assert strict(out / "library.json")["takes"] == library["takes"]
+    # at the activity level the library's kinds are the activities' kinds across the takes, as Group Takes
+    # gives them (core.grouping.activity_kinds_by_skeleton): the walk and its reordered copy alike
+    acts = tmp_path / "acts"
+    proc = run_module("--jobs", "2", "--level", "activity", "--library", "--out", str(acts), str(takes))
+    assert proc.returncode == 0, proc.stderr
+    grouped = strict(acts / "library.json")["takes"]
+    assert grouped["12_01"] == grouped["12_01_legs"]
+    for name, kinds in grouped.items():
+        own = strict(acts / f"{name}.json")["kinds"]
+        assert len(kinds) == len(own) and len(set(zip(own, kinds))) == len(set(own)), (name, own, kinds)
     # a run without --library that segments the takes otherwise leaves no library.json describing the old
     # segments; one that keeps them leaves it
     proc = run_module("--jobs", "2", "--level", "repetition", "--out", str(out), str(takes))

@@ -28,7 +28,10 @@ from mocapseg.core.baselines import speed
 
 SHORTEST_S = 0.3
 BINS = (0.3, 0.45, 0.6, 0.8, np.inf)  #: seconds between the movements' end and start
-PAUSES = (0.35, 0.45, 0.55, 0.65, 0.75, 1.0)  #: ``PAUSE_S`` values to score
+PAUSES = (0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.65, 0.75, 1.0)  #: ``pause`` values to score
+#: the person the default pause is chosen on (the one whose convention the default follows), and the lowest F1
+#: any synthetic tuning regime may score at it
+CHOSEN_ON, FLOOR = "subject1", 0.90
 #: what a rule could read off each rest: name -> description
 MEASURES = {
     "length": "seconds from the movement's end to the next one's start",
@@ -128,17 +131,46 @@ def transfer_table(found: list[Pause]) -> str:
     return "\n".join(rows)
 
 
+def worst_regime(takes, value: float) -> tuple[float, str]:
+    """HCC+'s lowest mean F1 over the synthetic regimes of ``takes`` at pause ``value``, and that regime."""
+    import run
+
+    from mocapseg.dev import evaluate
+
+    per: dict[str, list[float]] = {}
+    for Z, take in takes:
+        found = hccplus.boundaries(Z, take.fps, pause=value)
+        per.setdefault(take.regime, []).append(evaluate.match(found, take.truth, run.tolerance(take)).f1)
+    return min((float(np.mean(v)), r) for r, v in per.items())
+
+
 def pause_table(recordings: list[labels.Recording], trajectories: list[np.ndarray]) -> str:
-    """HCC+'s F1 at 1/6 s per person for each pause length (``pause``, :data:`core.hccplus.PAUSE_S`), at the
-    default granularity."""
+    """HCC+'s F1 at 1/6 s per person for each pause length (the ``pause`` setting), at the default
+    granularity, beside its worst synthetic tuning regime; the default is the length best for
+    :data:`CHOSEN_ON` among those keeping every regime at :data:`FLOOR` or more, and the other person is
+    scored out of sample."""
+    import run
+    import synthetic
+
+    takes = run.synthetic_takes(synthetic.TUNE_SEEDS)
     people = labels.people(recordings)
-    rows = ["| pause (s) | " + " | ".join(people) + " |", "|---:|" + "---:|" * len(people)]
+    rows = ["| pause (s) | " + " | ".join(people) + " | worst synthetic tuning regime |",
+            "|---:|" + "---:|" * len(people) + "---|"]  # fmt: skip
+    scored = []
     for value in PAUSES:
         cuts = [hccplus.boundaries(Z, labels.FPS, pause=value) for Z in trajectories]
-        f1 = [labels.pooled([cuts[i] for i in idx], [recordings[i] for i in idx], labels.TOLERANCES[0])[2]
-              for idx in people.values()]  # fmt: skip
-        mark = " (shipped)" if value == hccplus.PAUSE_S else ""
-        rows.append(f"| {value:g}{mark} | " + " | ".join(f"{x:.3f}" for x in f1) + " |")
+        f1 = {person: labels.pooled([cuts[i] for i in idx], [recordings[i] for i in idx], labels.TOLERANCES[0])[2]
+              for person, idx in people.items()}  # fmt: skip
+        scored.append((value, f1, worst_regime(takes, value)))
+    allowed = [(f1[CHOSEN_ON], value) for value, f1, (worst, _) in scored if worst >= FLOOR]
+    choice = max(allowed)[1] if allowed else None
+    for value, f1, (worst, regime) in scored:
+        mark = " (chosen on " + CHOSEN_ON + ", shipped)" if value == choice else ""
+        mark += "" if value == choice or value != hccplus.PAUSE_S else " (shipped)"
+        scores = " | ".join(f"{f1[p]:.3f}" for p in people)
+        rows.append(f"| {value:g}{mark} | {scores} | {worst:.3f} ({regime}) |")
+    if choice != hccplus.PAUSE_S:
+        rows.append(f"\nThe rule chooses {choice} s; the shipped default is {hccplus.PAUSE_S} s.")
     return "\n".join(rows)
 
 

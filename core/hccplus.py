@@ -62,7 +62,7 @@ from scipy import signal
 
 from . import cycles, hcc
 from .baselines import runs, speed
-from .settings import DEFAULT_MERGE_ANGLE
+from .settings import DEFAULT_MERGE_ANGLE, DEFAULT_PAUSE_S
 from .settings import threshold as _threshold
 
 #: a row rests below this share of the take's typical moving speed (its 90th percentile)
@@ -70,8 +70,9 @@ REST = 0.115
 #: a movement ends and starts where its speed is this share of its own peak
 EDGE = 0.1
 #: a rest whose movements end and start this many seconds apart (or more) is a pause: cut at both ends.  A hold
-#: of 0.3 s between two movements, plus their slow ends below ``EDGE``, lasts about this long
-PAUSE_S = 0.45
+#: of 0.3 s between two movements, plus their slow ends below ``EDGE``, lasts about this long; the default of
+#: the ``pause`` setting (:data:`core.settings.DEFAULT_PAUSE_S`, where it was chosen)
+PAUSE_S = DEFAULT_PAUSE_S
 #: pauses in a rest shorter than this (seconds) are closed
 GAP_S = 0.1
 #: a dip counts when the speed falls this share of the way from the lower neighbouring peak to zero

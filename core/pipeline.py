@@ -167,7 +167,8 @@ def still(Z: np.ndarray, fps: float) -> bool:
 
 
 #: the methods whose every granularity is one comparison with their levels (see :func:`core.hcc.levels`)
-HIERARCHIES = {"hcc": lambda Z, fps: hcc.levels(Z), "hcc+": hccplus.levels}
+HIERARCHIES = {"hcc": lambda Z, fps, settings: hcc.levels(Z),
+               "hcc+": lambda Z, fps, settings: hccplus.levels(Z, fps, pause=settings.pause)}
 
 
 def _cuts(
@@ -178,7 +179,7 @@ def _cuts(
         return np.empty(0, dtype=np.int64), np.empty(0), np.zeros(len(Z)) if settings.method in HIERARCHIES else None
     if settings.method in HIERARCHIES:
         if levels is None:
-            levels = HIERARCHIES[settings.method](Z, fps)
+            levels = HIERARCHIES[settings.method](Z, fps, settings)
         rows = np.flatnonzero(levels > settings.threshold)
         strengths = angle(levels[rows])
     else:

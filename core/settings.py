@@ -23,6 +23,13 @@ LEVELS: tuple[str, ...] = ("primitive", "repetition", "activity")
 #: each method's merge angle when none is given: the paper's right angle for HCC; for HCC+ the angle
 #: chosen with its constants (bench/tune_hccplus.py); the baselines have no hierarchy to merge
 DEFAULT_MERGE_ANGLE: dict[str, float] = {"hcc+": 30.0, "hcc": 90.0, "velocity": 90.0, "curvature": 90.0}
+#: HCC+'s pause (seconds between the end of one movement and the start of the next, each where its speed is a
+#: tenth of its peak): a rest this long or longer is cut at both ends, a shorter one once.  Chosen on subject 1
+#: of the pick-and-place labels, among the lengths that keep every synthetic tuning regime at 0.90 or more
+#: (0.35 s scores subject 1 best, 0.721, but a regime falls to 0.845, at 0.4 s to 0.897 and at 0.5 s to 0.879;
+#: 0.45 s: subject 1 0.698, every regime 0.929 or more).  Subject 2, out of sample, scores 0.734 there, and is
+#: met near 0.55 s (0.784): that person marks a pause once, inside it (bench/pauses.py, ``pause_table``)
+DEFAULT_PAUSE_S = 0.45
 
 
 def _param(default: Any, label: str, help: str, *, low: float | None = None, high: float | None = None,
@@ -59,6 +66,12 @@ class Settings:
     )  # fmt: skip
     min_length: float = _param(
         0.0, "Minimum Length (s)", "While a primitive is shorter than this, its weaker end boundary is removed",
+        low=0.0, high=60.0,
+    )  # fmt: skip
+    pause: float = _param(
+        DEFAULT_PAUSE_S, "Pause (s)", "HCC+: a rest at least this long between two movements is cut at both "
+        "ends (a pause is a piece of its own), a shorter one once, in its middle. People differ: some mark a "
+        "pause at both ends (the default), others once inside it (about 0.55 s reads them)",
         low=0.0, high=60.0,
     )  # fmt: skip
     level: str = _param(

@@ -8,7 +8,8 @@ import bpy
 
 #: what the list of segments is called at each level
 NOUNS = {"primitive": "Primitives", "repetition": "Repetitions and Movements", "activity": "Activities"}
-DETECTION = ("method", "merge_angle", "min_length", "level", "cutoff_hz", "filter_order", "variance", "representation")
+DETECTION = ("method", "merge_angle", "min_length", "pause", "level", "cutoff_hz", "filter_order", "variance",
+             "representation")  # fmt: skip
 READING = ("bones", "include_root_location", "fps")
 OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
 #: characters per line of the panel's note

@@ -56,6 +56,7 @@ class MethodProperties:
 class DetectionProperties:
     """What decides where the cuts fall, but the method and the granularity (settings group and operators)."""
 
+    pause: _float("pause")
     cutoff_hz: _float("cutoff_hz")
     filter_order: _int("filter_order")
     variance: _float("variance")

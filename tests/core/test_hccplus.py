@@ -245,3 +245,27 @@ def test_a_resting_start_is_cut_where_the_motion_starts_not_at_a_later_dip() -> 
     assert abs(slowing - 200) <= 5
     assert 0.4 * take.fps < seg.boundaries[0] < 1.1 * take.fps < slowing
     assert seg.strengths[0] > 90  # a rest
+
+
+def test_the_pause_setting_moves_a_pause_from_one_cut_to_two() -> None:
+    """A hold of 0.4 s between two strokes: cut once, in its middle, with a pause longer than it (as subject 2
+    marks it), and at both ends with a shorter one (as subject 1 and the default do); a coarser granularity
+    keeps a subset of the cuts either way."""
+    Z, truth = min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], hold=24, noise=1e-3)
+    stop, start = truth[0] - 12, truth[0] + 12
+    both = core.segment(Z, FPS, pause=0.45)
+    once = core.segment(Z, FPS, pause=0.8)
+    assert len(both.boundaries) == 2 and len(once.boundaries) == 1
+    np.testing.assert_allclose(both.boundaries, [stop, start], atol=10)
+    np.testing.assert_allclose(once.boundaries, truth, atol=3)
+    for seg in (both, once):
+        coarser = seg.at(merge_angle=170.0)
+        assert set(coarser.boundaries.tolist()) <= set(seg.boundaries.tolist())
+
+
+def test_the_pause_is_a_setting_of_the_detection_not_of_the_granularity() -> None:
+    seg = core.segment(min_jerk_path([(0, 0, 0), (1, 0, 0), (1, 1, 0)], hold=24)[0], FPS)
+    with pytest.raises(ValueError, match="only merge_angle, min_length and level"):
+        seg.at(pause=0.8)
+    with pytest.raises(ValueError, match="pause must lie between"):
+        core.Settings(pause=-1.0)

@@ -173,6 +173,20 @@ def stack(bones: Iterable[tuple[np.ndarray, str]], representation: str = "quater
     return np.hstack(columns)
 
 
+def root_location(location: np.ndarray, rotations: np.ndarray) -> np.ndarray:
+    """The root's location (frames x 3) as feature columns beside ``rotations``: scaled so that its variance is
+    what as many of the take's moving rotation columns hold on average.  The travel then counts as much as one
+    bone's turning, whatever its units; as it stands, a walk's travel would be nearly all the take's variance,
+    its first principal component a straight line, and its cuts none (CMU 12_01: 0 boundaries against 13)."""
+    location = np.asarray(location, dtype=np.float64)
+    spread = float(location.var(axis=0).sum())
+    moving = np.asarray(rotations, dtype=np.float64).var(axis=0)
+    moving = moving[moving > 0]
+    if spread == 0 or moving.size == 0:
+        return location - location[:1]  # no travel, or nothing to weigh it against: it adds nothing
+    return (location - location.mean(axis=0)) * np.sqrt(location.shape[1] * moving.mean() / spread)
+
+
 def jump_count(features: np.ndarray, threshold: float) -> int:
     """How many frame-to-frame steps move any column by more than ``threshold``.
 

@@ -223,7 +223,7 @@ def read_steps(
         loc = _columns(channels, frames, root.location, 3)
         if not np.all(np.isfinite(loc)):
             raise ActionError(f"bone '{root.name}' has NaN or infinite location keys")
-        blocks.append(loc)
+        blocks.append(core_features.root_location(loc, np.hstack(blocks)))
     return Take(np.hstack(blocks), int(frames[0]), tuple(names), _labels(plan, representation))
 
 

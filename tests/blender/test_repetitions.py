@@ -196,3 +196,15 @@ def test_after_split_with_nla_strips_the_exports_the_readme_names_give_one_clip_
     gltf = clips_read_back(tmp_path / "take.gltf", bpy.ops.import_scene.gltf)
     whole = [name for name in gltf if not any(p in name for p in pieces)]
     assert len(gltf) == len(pieces) + 1 and len(whole) == 1 and whole[0].startswith(source), gltf
+
+
+def test_a_walk_read_with_its_root_location_keeps_about_its_cuts(ext, fresh) -> None:
+    """*Root Location* adds the root's travel without swamping the rotations: 12_01, a walk that travels
+    about three body lengths, gets about as many boundaries with it as without (it used to get none)."""
+    obj = import_bvh("12_01.bvh")
+    api = ext.mocapseg_addon.api
+    alone = api.segment(obj).boundaries.size
+    travelled = api.segment(obj, include_root_location=True)
+    assert alone > 5 and abs(travelled.boundaries.size - alone) <= 0.2 * alone
+    assert bpy.ops.mocapseg.detect_boundaries(include_root_location=True) == {"FINISHED"}
+    assert len(fresh.timeline_markers) == travelled.boundaries.size

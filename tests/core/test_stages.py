@@ -293,3 +293,19 @@ def test_channels_that_never_move_change_nothing() -> None:
     a, b = core.segment(X, take.fps), core.segment(padded, take.fps)
     assert a.components == b.components
     np.testing.assert_array_equal(a.boundaries, b.boundaries)
+
+
+@pytest.mark.parametrize("name", ["12_01", "131_02", "01_01"])
+def test_the_roots_travel_counts_as_one_bone_and_does_not_swamp_the_rotations(name: str) -> None:
+    """A walk travels metres while each joint turns a little: as it stands the travel is nearly all the
+    variance and the take is one straight principal component with no cut; weighed as one bone's turning,
+    the take keeps about as many cuts as its rotations alone give."""
+    take = bvh.read(DATA / f"{name}.bvh")
+    X = core.features.stack(take.bones())
+    root = take.joints[0]
+    location = take.motion[:, [root.column + i for i, c in enumerate(root.channels) if c.endswith("position")]]
+    alone = core.segment(X, take.fps).boundaries.size
+    raw = core.segment(np.hstack([X, location]), take.fps)
+    weighed = core.segment(np.hstack([X, core.features.root_location(location, X)]), take.fps)
+    assert raw.components == 1 and raw.boundaries.size < 0.8 * alone
+    assert abs(weighed.boundaries.size - alone) <= 0.2 * alone

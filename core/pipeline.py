@@ -129,7 +129,7 @@ class Segmentation:
             cut = _activities(self.activities, self.grouped_activities)
         else:
             rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
-            cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped)
+            cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped, self.fps)
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
@@ -221,7 +221,8 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
 
 
 def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray,
-               grouped: tuple[np.ndarray, np.ndarray, tuple] | None = None) -> dict[str, Any]:  # fmt: skip
+               grouped: tuple[np.ndarray, np.ndarray, tuple] | None = None,
+               fps: float = 60.0) -> dict[str, Any]:  # fmt: skip
     """The boundaries, strengths, kinds (and their patterns), bouts, repetition numbers and loops of a take at
     ``level``, from its primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those
     primitives, with patterns numbered across takes)."""
@@ -229,7 +230,7 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
     paths = kinds.paths(Z, prims)
     same = grouped is not None and np.array_equal(grouped[0], rows)
     kind = grouped[1] if same else kinds.cluster(paths)
-    found = repetitions.level(Z, prims, kind, strengths, paths)
+    found = repetitions.level(Z, prims, kind, strengths, paths, fps)
     if level == "primitive":
         spread = {k: np.repeat(v, found.count) for k, v in
                   (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip
@@ -302,7 +303,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail)
     t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
-           _structure(reduction.Z, settings.level, rows, strengths))  # fmt: skip
+           _structure(reduction.Z, settings.level, rows, strengths, fps=fps))  # fmt: skip
     t5 = time.perf_counter()
     return Segmentation(
         **cut,

@@ -34,8 +34,9 @@ more), so the repetition level cuts a take into repetitions and the
 movements between them.
 
 A repetition is a loop when its last pose comes back to its first within
-:data:`LOOP_STEPS` of its own mean per-frame step: played as a cycle, it
-jumps where it wraps by no more than that many frames of its own motion.
+:data:`LOOP_S` seconds of its own mean motion: played as a cycle, it jumps
+where it wraps by no more than that long a stretch of its own motion, at
+any frame rate.
 """
 
 from __future__ import annotations
@@ -54,8 +55,10 @@ from .baselines import speed
 MIN_REPEATS = 2
 #: the longest pattern, in primitives
 MAX_PERIOD = 8
-#: a repetition is a loop when its first and last poses lie within this many of its mean per-frame steps
-LOOP_STEPS = 2.0
+#: a repetition is a loop when its first and last poses lie within this many seconds of its own mean motion
+#: (its mean speed times this): two frames at 60 fps, the rate of the repeated-work generator it was chosen on
+#: (bench/repetitions.py); counted in frames, a take had more loops at 60 fps than at 120 (CMU 12_01: 3 and 2)
+LOOP_S = 2 / 60
 #: which point of its cycle every repetition of a bout starts at: "slowest" (the rotation of the pattern whose
 #: starts are slowest on average) or "start" (where the bout's first full repetition starts)
 PHASE = "start"
@@ -365,7 +368,7 @@ def _seam(before: list[tuple[int, int]], after: list[tuple[int, int]], edges: np
 
 
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
-          paths: np.ndarray | None = None, loop_steps: float = LOOP_STEPS) -> Level:  # fmt: skip
+          paths: np.ndarray | None = None, fps: float = 60.0, loop_s: float | None = None) -> Level:  # fmt: skip
     """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
     strengths of the boundaries between them (``paths``: the primitives' :func:`core.kinds.paths`, when the
     caller has them)."""
@@ -396,14 +399,15 @@ def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray,
     loops = np.zeros(len(first), dtype=bool)
     for j, (f, c) in enumerate(zip(first.tolist(), count.tolist(), strict=True)):
         if numbers[j]:
-            loops[j] = is_loop(Z[rows[f] : rows[f + c] + 1], loop_steps)
+            loops[j] = is_loop(Z[rows[f] : rows[f + c] + 1], fps, loop_s)
     return Level(rows[first[1:]], bout, numbers, loops, first, count)
 
 
-def is_loop(Y: np.ndarray, loop_steps: float = LOOP_STEPS) -> bool:
-    """Whether the path ``Y`` (its rows, first to last) comes back to its first pose within ``loop_steps``
-    of its own mean per-frame step."""
+def is_loop(Y: np.ndarray, fps: float = 60.0, loop_s: float | None = None) -> bool:
+    """Whether the path ``Y`` (its rows at ``fps``, first to last) comes back to its first pose within
+    ``loop_s`` seconds (default :data:`LOOP_S`) of its own mean motion."""
     if len(Y) < 3:
         return False
     step = float(np.linalg.norm(np.diff(Y, axis=0), axis=1).mean())
-    return step > 0 and float(np.linalg.norm(Y[-1] - Y[0])) <= loop_steps * step
+    seconds = LOOP_S if loop_s is None else loop_s
+    return step > 0 and float(np.linalg.norm(Y[-1] - Y[0])) <= seconds * fps * step

@@ -60,10 +60,10 @@ def test_a_loop_splits_into_a_cyclic_action_that_is_the_source_and_does_not_jump
             want = curves[(fc.data_path, fc.array_index)]
             assert all(abs(fc.evaluate(f) - want.evaluate(f)) < 1e-5 for f in range(a, b + 1))
         # played as a cycle, the pose where it wraps (its last frame is its first again) moves no more than
-        # LOOP_STEPS frames of its own motion do, in the filtered poses the take was segmented on
+        # LOOP_S seconds of its own motion do, in the filtered poses the take was segmented on
         rows = seg.trajectory[a - first : b - first + 1]
         step = np.linalg.norm(np.diff(rows, axis=0), axis=1).mean()
-        assert np.linalg.norm(rows[-1] - rows[0]) <= ext.core.repetitions.LOOP_STEPS * step
+        assert np.linalg.norm(rows[-1] - rows[0]) <= ext.core.repetitions.LOOP_S * seg.fps * step
         # and on the raw rotations it is within a few of them (a real walk's cycles never close exactly)
         raw = features[a - first : b - first + 1]
         assert np.linalg.norm(raw[-1] - raw[0]) <= 8 * np.linalg.norm(np.diff(raw, axis=0), axis=1).mean()

@@ -10,6 +10,8 @@ from scipy.spatial.transform import Rotation
 
 from mocapseg import core
 from mocapseg.core import features, kinds, repetitions
+from mocapseg.dev import bvh
+from testdata import DATA
 
 FPS = 60.0
 
@@ -501,3 +503,16 @@ def test_a_fast_small_rhythm_keeps_its_own_components():
     assert core.pca.reduce(core.lowpass.lowpass(X, FPS, 3.0, 5), 0.8).components < seg.components
     paper = core.segment(X, FPS, method="hcc")
     assert paper.components == core.pca.reduce(core.lowpass.lowpass(X, FPS, 3.0, 5), 0.8).components
+
+
+@pytest.mark.parametrize("name", ["12_01", "131_02"])
+def test_a_take_has_the_same_loops_at_120_and_at_60_fps(name: str) -> None:
+    """Whether a repetition closes is read in seconds of its own motion, not frames: the same walk at half the
+    frame rate has the same repetitions and the same loops (12_01 had 2 loops at 120 fps and 3 at 60)."""
+    take = bvh.read(DATA / f"{name}.bvh")
+    X = core.features.stack(take.bones())
+    full = core.segment(X, take.fps, level="repetition")
+    half = core.segment(X[::2], take.fps / 2, level="repetition")
+    assert full.repetition_count == half.repetition_count >= 3
+    assert full.loop_count == half.loop_count >= 1
+    assert full.loops.tolist() == half.loops.tolist()

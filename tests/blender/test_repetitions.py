@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import re
+import subprocess
+import sys
 
 import bpy
 import numpy as np
@@ -189,11 +192,17 @@ def test_after_split_with_nla_strips_the_exports_the_readme_names_give_one_clip_
     source = obj.animation_data.action.name
     assert len(pieces) >= 3
     assert bpy.ops.export_scene.fbx(filepath=str(tmp_path / "take.fbx"), bake_anim_use_all_actions=False)
-    assert bpy.ops.export_scene.gltf(filepath=str(tmp_path / "take.gltf"), export_format="GLTF_SEPARATE")
+    # glTF from the file as saved, in a Blender of its own: Blender 4.5's glTF exporter, run in this process
+    # beside the other tests, keeps the process from exiting
+    assert bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "take.blend"), copy=True) == {"FINISHED"}
+    export = (f"import bpy; bpy.ops.wm.open_mainfile(filepath={str(tmp_path / 'take.blend')!r}); "
+              f"bpy.ops.export_scene.gltf(filepath={str(tmp_path / 'take.gltf')!r}, export_format='GLTF_SEPARATE')")
+    proc = subprocess.run([sys.executable, "-c", export], capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 0, proc.stderr[-2000:]
     assert key_snapshot(obj).keys() == keys.keys() and all((key_snapshot(obj)[k] == v).all() for k, v in keys.items())
     fbx = clips_read_back(tmp_path / "take.fbx", bpy.ops.import_scene.fbx)
     assert len(fbx) == len(pieces) and all(any(p in name for p in pieces) for name in fbx), fbx
-    gltf = clips_read_back(tmp_path / "take.gltf", bpy.ops.import_scene.gltf)
+    gltf = sorted(a["name"] for a in json.loads((tmp_path / "take.gltf").read_text())["animations"])
     whole = [name for name in gltf if not any(p in name for p in pieces)]
     assert len(gltf) == len(pieces) + 1 and len(whole) == 1 and whole[0].startswith(source), gltf
 

@@ -192,11 +192,13 @@ def test_after_split_with_nla_strips_the_exports_the_readme_names_give_one_clip_
     source = obj.animation_data.action.name
     assert len(pieces) >= 3
     assert bpy.ops.export_scene.fbx(filepath=str(tmp_path / "take.fbx"), bake_anim_use_all_actions=False)
-    # glTF from the file as saved, in a Blender of its own: Blender 4.5's glTF exporter, run in this process
-    # beside the other tests, keeps the process from exiting
+    # glTF from the file as saved, in a Blender of its own that leaves without Blender's exit: after a glTF
+    # export the bpy module of 4.5 never exits (run in this process, beside the other tests) and that of 4.2
+    # crashes on exit, the file written
     assert bpy.ops.wm.save_as_mainfile(filepath=str(tmp_path / "take.blend"), copy=True) == {"FINISHED"}
-    export = (f"import bpy; bpy.ops.wm.open_mainfile(filepath={str(tmp_path / 'take.blend')!r}); "
-              f"bpy.ops.export_scene.gltf(filepath={str(tmp_path / 'take.gltf')!r}, export_format='GLTF_SEPARATE')")
+    export = (f"import bpy, os; bpy.ops.wm.open_mainfile(filepath={str(tmp_path / 'take.blend')!r}); "
+              f"bpy.ops.export_scene.gltf(filepath={str(tmp_path / 'take.gltf')!r}, export_format='GLTF_SEPARATE'); "
+              "os._exit(0)")
     proc = subprocess.run([sys.executable, "-c", export], capture_output=True, text=True, timeout=300)
     assert proc.returncode == 0, proc.stderr[-2000:]
     assert key_snapshot(obj).keys() == keys.keys() and all((key_snapshot(obj)[k] == v).all() for k, v in keys.items())

@@ -133,6 +133,18 @@ class Segmentation:
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
+    @property
+    def kinds_shared(self) -> bool:
+        """Whether the kinds given across takes (:meth:`with_kinds`) still name this take's segments: they do
+        while its primitives are those they were given for; a granularity that cuts other primitives gives it
+        its own kinds again."""
+        if self.grouped is None:
+            return False
+        if self.level == "activity":
+            return True
+        rows, _, _ = _cuts(self.trajectory, self.fps, self.settings, self.levels)
+        return bool(np.array_equal(self.grouped[0], rows))
+
     def with_kinds(self, kinds_of_primitives: np.ndarray, patterns: tuple[tuple[int, ...], ...] = ()) -> Segmentation:
         """This take with its primitives' kinds given (by :func:`core.group`), its repetitions found from them,
         and at the repetition level the kinds of ``patterns`` numbered as there (the takes of a library alike,

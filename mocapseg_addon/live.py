@@ -193,6 +193,9 @@ def regranulate(group: bpy.types.PropertyGroup, context: bpy.types.Context) -> N
         note = f"Granularity failed ({exc.__class__.__name__}: {exc}); the markers are as they were"
     else:
         show(context, obj, seg)
+        if seg.grouped is not None and not seg.kinds_shared:
+            note = ("Kinds are this take's own at this granularity, not those Group Takes shared across takes: "
+                    "move back, or run Group Takes again")  # fmt: skip
     context.window_manager.mocapseg_result.note = note
 
 

@@ -219,3 +219,17 @@ def test_a_walk_read_with_its_root_location_keeps_about_its_cuts(ext, fresh) -> 
     assert alone > 5 and abs(travelled.boundaries.size - alone) <= 0.2 * alone
     assert bpy.ops.mocapseg.detect_boundaries(include_root_location=True) == {"FINISHED"}
     assert len(fresh.timeline_markers) == travelled.boundaries.size
+
+
+def test_a_granularity_that_cuts_other_primitives_after_group_takes_says_the_kinds_are_the_takes_own(ext, fresh):
+    first, second = import_bvh("12_01.bvh"), import_bvh("12_01.bvh")
+    for obj in (first, second):
+        obj.select_set(True)
+    bpy.context.view_layer.objects.active = first
+    assert bpy.ops.mocapseg.group_takes() == {"FINISHED"}
+    result = bpy.context.window_manager.mocapseg_result
+    shared = [p.kind for p in result.primitives]
+    fresh.mocapseg.min_length = 0.5  # fewer, longer primitives than those grouped
+    assert "not those Group Takes shared" in result.note
+    fresh.mocapseg.min_length = 0.0  # back: the primitives grouped, and their shared kinds
+    assert result.note == "" and [p.kind for p in result.primitives] == shared

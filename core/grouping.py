@@ -63,9 +63,13 @@ def activity_kinds(segmentations: Sequence[Segmentation]) -> list[np.ndarray | N
     without activities."""
     if any(s.activities is None for s in segmentations):
         return [None] * len(segmentations)
-    poses = [p for s in segmentations for p in s.activities.poses]
-    found = activities.cluster(poses)
-    return np.split(found, np.cumsum([len(s.activities.poses) for s in segmentations])[:-1])
+    return _activities_across([s.activities.poses for s in segmentations])
+
+
+def _activities_across(poses: Sequence[Sequence[np.ndarray]]) -> list[np.ndarray]:
+    """One array of kinds per take for its activities' ``poses`` (columns in one order), clustered together."""
+    found = activities.cluster([p for mine in poses for p in mine])
+    return np.split(found, np.cumsum([len(mine) for mine in poses])[:-1])
 
 
 def keeping_own(found: np.ndarray, own: np.ndarray, fresh: int) -> np.ndarray:
@@ -163,10 +167,10 @@ def activity_kinds_by_skeleton(poses: Sequence[Sequence[np.ndarray]],
     offset = 0
     for takes, order in skeletons(labels):
         aligned = [[np.asarray(p, dtype=float)[:, in_order(labels[i], order)] for p in poses[i]] for i in takes]
-        found = activities.cluster([p for mine in aligned for p in mine]) + offset
-        for i, k in zip(takes, np.split(found, np.cumsum([len(m) for m in aligned])[:-1]), strict=True):
-            out[i] = k
-        offset = 1 + max(offset - 1, int(found.max()) if len(found) else -1)
+        found = _activities_across(aligned)
+        for i, k in zip(takes, found, strict=True):
+            out[i] = k + offset
+        offset += 1 + max((int(k.max()) for k in found if len(k)), default=-1)
     return out
 
 

@@ -258,7 +258,7 @@ class MOCAPSEG_OT_split_action(
         if exact is not None:
             return (yield from api.split_steps(obj, exact, **options))
         kept = live.playing(obj)
-        kinds_from = kept if kept is not None and kept.level == (marked or kept.level) else None
+        kinds_from = kept if kept is not None and marked in (None, kept.level) else None
         return (yield from api.split_steps(obj, cuts, kinds_from=kinds_from, **options))
 
     def detect_then_split(self, context: bpy.types.Context, options: dict[str, object]):

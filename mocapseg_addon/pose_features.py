@@ -248,6 +248,11 @@ def _digest_curve(h: _Checksum, fc: bpy.types.FCurve, frames: np.ndarray) -> Non
         return
     for value in Keys.read(fc, handles=True).values.values():
         h.update(value.tobytes())
+    _digest_modifiers(h, fc)
+
+
+def _digest_modifiers(h: _Checksum, fc: bpy.types.FCurve) -> None:
+    """Every setting of ``fc``'s modifiers."""
     for mod in fc.modifiers:
         for prop in mod.bl_rna.properties:
             if prop.type in {"BOOLEAN", "INT", "FLOAT", "STRING", "ENUM"} and prop.identifier != "rna_type":
@@ -261,11 +266,7 @@ def _digest_outline(h: _Checksum, fc: bpy.types.FCurve) -> None:
     kp = fc.keyframe_points
     ends = (tuple(kp[0].co), tuple(kp[len(kp) - 1].co)) if len(kp) else ()
     h.update(f"{fc.data_path}[{fc.array_index}] {len(kp)} {fc.extrapolation} {ends}".encode())
-    for mod in fc.modifiers:
-        for prop in mod.bl_rna.properties:
-            if prop.type in {"BOOLEAN", "INT", "FLOAT", "STRING", "ENUM"} and prop.identifier != "rna_type":
-                value = getattr(mod, prop.identifier)
-                h.update(repr(tuple(value) if getattr(prop, "is_array", False) else value).encode())
+    _digest_modifiers(h, fc)
 
 
 def fingerprint(obj: bpy.types.Object, *, bones: str = "ALL", include_root_location: bool = False,

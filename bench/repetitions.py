@@ -61,7 +61,7 @@ from scipy.cluster.vq import kmeans2
 
 from mocapseg import core
 from mocapseg.core import baselines
-from mocapseg.dev import evaluate
+from mocapseg.dev import evaluate, recurrence
 
 #: seeds whose takes choose constants, and the seeds that are scored; never the same
 TUNE_SEEDS = tuple(range(100, 106))
@@ -334,6 +334,9 @@ def cuts(method: str, X: np.ndarray, fps: float) -> tuple[np.ndarray, core.Segme
     if method == "hcc+ repetitions":
         seg = core.segment(X, fps, level="repetition")
         return seg.boundaries, seg
+    if method == "recurrence":
+        seg = core.segment(X, fps)
+        return recurrence.cuts(seg)[0], seg
     if method == "periodicity":
         seg = core.segment(X, fps)
         return periodic_cuts(seg.trajectory, fps), seg

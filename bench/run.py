@@ -29,6 +29,7 @@ import labels
 import numpy as np
 import pauses
 import periodic
+import recurrence
 import repetitions
 import ruptures
 import speed
@@ -328,6 +329,7 @@ def main() -> None:
     marking = pauses.tables()
     repeated = repetitions.synthetic_table()
     built_apart = periodic.table()
+    candidate = recurrence.table()
     walks = repetitions.gait_table()
     task = repetitions.task_table()
     kinds_text = repetitions.kinds_table()
@@ -469,6 +471,21 @@ new poses. Scored as above; "at 1/3 s
 strict" is strict F1 at 1/3 s.
 
 {built_apart}
+
+**A candidate engine read from the motion's recurrence** (`dev/recurrence.py`, `bench/recurrence.py`; not
+shipped): each repetition found where the trajectory follows the path it took one period before (the
+stretch a period long against the next, about a line through both), grown while each repetition follows
+its neighbour's path (dynamic time warping in a band), without primitives or kinds; its constants set by
+hand on the tuning seeds. Evaluation seeds and the other generator, beside the shipped engine, and the
+share of the exercise takes' frames inside bouts:
+
+{candidate}
+
+It reads the repetitions of the generators about as well phase-free, better where the posture sways, and
+less well in phase (strict); it misses the varying repetitions (a reach, one to three strokes, the return)
+and finds no more of the exercise bouts (twists and toe touches barely repeat in the joint rotations:
+their stretch a period long lies as far from the next as a pick-and-place recording's movements do). So
+the shipped engine stays.
 
 **Gait cycles of real walks, and real jumps** (the walks and the forward jumps in `tests/data`): the truth
 is where the left foot comes down, and for the jumps where both feet come down within

@@ -306,3 +306,31 @@ def write_range(fcurve: bpy.types.FCurve, keys: Keys, span: tuple[int, int, bool
     points.add(len(part["co"]))
     for attr, v in part.items():
         points.foreach_set(attr, v.ravel())
+
+
+def in_place(fcurve: bpy.types.FCurve) -> None:
+    """``fcurve`` with its travel from its first key to its last taken out, along a straight ramp over its
+    frames, so its last key comes back to its first: a root's location curve of a loop then repeats on the
+    spot, as game locomotion cycles are made.  Handles move with the keys beside them."""
+    points = fcurve.keyframe_points
+    n = len(points)
+    if n < 2:
+        return
+    co = np.empty(2 * n, dtype=np.float32)
+    points.foreach_get("co", co)
+    co = co.reshape(n, 2)
+    f0, f1 = float(co[0, 0]), float(co[-1, 0])
+    if f1 <= f0:
+        return
+    travel = float(co[-1, 1] - co[0, 1])
+
+    def ramp(x: np.ndarray) -> np.ndarray:
+        return (travel * np.clip((x - f0) / (f1 - f0), 0.0, 1.0)).astype(np.float32)
+
+    for attr in ("co", *HANDLES):
+        v = np.empty(2 * n, dtype=np.float32)
+        points.foreach_get(attr, v)
+        v = v.reshape(n, 2)
+        v[:, 1] -= ramp(v[:, 0]) if attr != "co" else ramp(co[:, 0])
+        points.foreach_set(attr, v.ravel())
+    fcurve.update()

@@ -220,11 +220,13 @@ def split(
     nla: bool = False,
     kinds_from: core.Segmentation | None = None,
     progress: Callable[[int, int], None] | None = None,
+    in_place: bool = True,
 ) -> split_module.Primitives:
     """One new action per primitive of ``obj``'s action, cut at ``boundaries`` (frames or a Segmentation).
 
     Cut at a Segmentation, the names carry each piece's kind (``{kind}``, and ``{repetition}``), and at the
-    repetition level every loop is a cyclic action over its own frames; cut at frames, the kind is ``x``, but
+    repetition level every loop is a cyclic action over its own frames, with ``in_place`` its root's travel
+    over it taken out so it repeats on the spot (the source keeps it); cut at frames, the kind is ``x``, but
     with ``kinds_from`` (the detection the frames were edited from: markers the user added, moved or removed)
     a piece that is one of its segments keeps that segment's kind, repetition and loop, and a piece inside
     one of them its kind and repetition (a part of a loop is no loop).
@@ -239,7 +241,7 @@ def split(
     primitive.
     """
     return drain(split_steps(obj, boundaries, name_template=name_template, start_at_one=start_at_one, nla=nla,
-                             kinds_from=kinds_from), progress)  # fmt: skip
+                             kinds_from=kinds_from, in_place=in_place), progress)  # fmt: skip
 
 
 def _about(seg: core.Segmentation, pieces: Sequence[tuple[int, int]] | None = None) -> list[dict]:
@@ -271,6 +273,7 @@ def split_steps(
     start_at_one: bool = False,
     nla: bool = False,
     kinds_from: core.Segmentation | None = None,
+    in_place: bool = True,
 ) -> Generator[tuple[int, int], None, split_module.Primitives]:
     """:func:`split` one primitive per step: yields ``(done, total)``, returns the primitives.
 
@@ -288,4 +291,4 @@ def split_steps(
         if kinds_from is not None:
             about = _about(kinds_from, split_module.pieces(frames, first, last))
     return split_module.steps(obj, frames, first=first, last=last, name_template=name_template,
-                              start_at_one=start_at_one, nla=nla, about=about)  # fmt: skip
+                              start_at_one=start_at_one, nla=nla, about=about, in_place=in_place)  # fmt: skip

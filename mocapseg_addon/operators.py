@@ -227,7 +227,7 @@ class MOCAPSEG_OT_split_action(
         at; the first step taken, so a problem is reported before anything runs."""
         obj = context.active_object
         out = {name: self.value(context, name) for name in OutputProperties.__annotations__}
-        options = {"name_template": out["name_template"], "start_at_one": out["start_at_one"], "nla": out["nla"]}
+        options = {name: out[name] for name in ("name_template", "start_at_one", "nla", "in_place")}
         cuts = api.marker_boundaries(context.scene, obj, out["marker_prefix"]) if self.cut_at == "MARKERS" else []
         self._seg = self._recut = None
         if cuts:

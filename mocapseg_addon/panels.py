@@ -11,7 +11,7 @@ NOUNS = {"primitive": "Primitives", "repetition": "Repetitions and Movements", "
 DETECTION = ("method", "merge_angle", "min_length", "pause", "level", "cutoff_hz", "filter_order", "variance",
              "representation")  # fmt: skip
 READING = ("bones", "include_root_location", "fps")
-OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla")
+OUTPUT = ("marker_prefix", "name_template", "start_at_one", "nla", "in_place")
 #: characters per line of the panel's note
 NOTE_WIDTH = 44
 #: primitives listed in the panel (the markers show them all)

@@ -112,6 +112,12 @@ class OutputProperties:
         description="Also lay the primitives out as strips on a new NLA track (separate clips for glTF / FBX export)",
         default=False,
     )
+    in_place: bpy.props.BoolProperty(
+        name="In Place",
+        description="Take the root's travel out of each loop, so it repeats on the spot as game locomotion cycles "
+        "do (the take itself keeps it)",
+        default=True,
+    )
 
 
 OUTPUT_NAMES = tuple(OutputProperties.__annotations__)

@@ -89,6 +89,13 @@ def _earlier(obj: bpy.types.Object, source: bpy.types.Action) -> tuple[list, lis
     return actions, tracks
 
 
+def _root_locations(obj: bpy.types.Object, action: bpy.types.Action) -> list[bpy.types.FCurve]:
+    """The location curves of ``obj``'s root bones (those with no parent) in ``action``."""
+    paths = {f'pose.bones["{bpy.utils.escape_identifier(b.name)}"].location'
+             for b in obj.data.bones if b.parent is None}  # fmt: skip
+    return [fc for fc in action_io.all_fcurves(action) if fc.data_path in paths]
+
+
 def steps(
     obj: bpy.types.Object,
     frames: Sequence[int],
@@ -99,12 +106,15 @@ def steps(
     start_at_one: bool,
     nla: bool,
     about: Sequence[dict] | None = None,
+    in_place: bool = True,
 ) -> Generator[tuple[int, int], None, Primitives]:
     """Make the primitives of ``obj``'s action between ``first`` and ``last``, cut at ``frames``, in steps.
 
     ``about``: per piece its ``kind``, ``repetition`` (for the names) and whether it is a ``loop``: a loop
     becomes a cyclic action over its own frames (``use_frame_range``, ``use_cyclic``), so it plays seamlessly
-    on an NLA strip and in engines that loop clips.  Without it (cuts that come from markers alone) the kind
+    on an NLA strip and in engines that loop clips.  ``in_place``: a loop's root bones also have their travel
+    over it taken out of their location curves (:func:`action_io.in_place`), so it repeats on the spot; the
+    source keeps it.  Without ``about`` (cuts that come from markers alone) the kind
     is ``x`` and nothing is cyclic.
 
     Yields ``(done, total)`` after reading each F-curve and after each
@@ -160,6 +170,9 @@ def steps(
                 if len(k):
                     action_io.write_range(fc, k, span[i], a, b, shift, (v[i], v[i + 1]), added)
             if about[i]["loop"]:
+                if in_place:
+                    for fc in _root_locations(obj, action):
+                        action_io.in_place(fc)
                 action.use_frame_range = True
                 action.frame_start, action.frame_end = a + shift, b + shift
                 action.use_cyclic = True

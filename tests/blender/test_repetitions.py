@@ -50,7 +50,7 @@ def test_a_loop_splits_into_a_cyclic_action_that_is_the_source_and_does_not_jump
     features, first = reference_features(ext, obj)
     seg = ext.mocapseg_addon.api.segment(obj, level="repetition")
     assert seg.loops.any()
-    made = ext.mocapseg_addon.api.split(obj, seg)
+    made = ext.mocapseg_addon.api.split(obj, seg, in_place=False)
     assert len(made) == len(seg.segments)
     assert all(f"_k{k}" in a.name for a, k in zip(made, seg.kinds.tolist(), strict=True))
     curves = {(fc.data_path, fc.array_index): fc for fc in ext.mocapseg_addon.action_io.all_fcurves(source)}
@@ -70,6 +70,37 @@ def test_a_loop_splits_into_a_cyclic_action_that_is_the_source_and_does_not_jump
         # and on the raw rotations it is within a few of them (a real walk's cycles never close exactly)
         raw = features[a - first : b - first + 1]
         assert np.linalg.norm(raw[-1] - raw[0]) <= 8 * np.linalg.norm(np.diff(raw, axis=0), axis=1).mean()
+
+
+def test_an_in_place_walk_loop_repeats_on_the_spot_with_no_jump_where_it_wraps(ext, fresh) -> None:
+    obj = import_bvh("12_01.bvh")
+    source = obj.animation_data.action
+    before = key_snapshot(obj)
+    seg = ext.mocapseg_addon.api.segment(obj, level="repetition")
+    io = ext.mocapseg_addon.action_io
+    made = ext.mocapseg_addon.api.split(obj, seg)  # In Place is the default
+    after = key_snapshot(obj)
+    assert after.keys() == before.keys() and all(np.array_equal(after[k], before[k]) for k in before)  # its travel
+    root = next(b.name for b in obj.data.bones if b.parent is None)
+    curves = {(fc.data_path, fc.array_index): fc for fc in io.all_fcurves(source)}
+    loops = [(action, span) for action, span, loop in zip(made, seg.segment_frames, seg.loops.tolist(), strict=True)
+             if loop]  # fmt: skip
+    assert loops
+    for action, (a, b) in loops:
+        located = [fc for fc in io.all_fcurves(action) if fc.data_path == f'pose.bones["{root}"].location']
+        assert len(located) == 3
+        travel = [curves[(fc.data_path, fc.array_index)].evaluate(b) - curves[(fc.data_path, fc.array_index)]
+                  .evaluate(a) for fc in located]  # fmt: skip
+        assert max(abs(t) for t in travel) > 1.0  # the walk goes forwards over a cycle ...
+        for fc in located:
+            values = np.array([fc.evaluate(f) for f in range(a, b + 1)])
+            steps = np.abs(np.diff(values))
+            # ... and the loop does not: played as a cycle, its last frame is its first again, with no jump
+            assert abs(values[-1] - values[0]) <= max(steps.max(), 1e-4)
+        for fc in io.all_fcurves(action):  # every other curve is the source's
+            if fc.data_path != f'pose.bones["{root}"].location':
+                want = curves[(fc.data_path, fc.array_index)]
+                assert all(abs(fc.evaluate(f) - want.evaluate(f)) < 1e-5 for f in range(a, b + 1, 7))
 
 
 def test_group_takes_gives_one_skeleton_one_set_of_kinds_and_refuses_another(ext, fresh, tmp_path) -> None:

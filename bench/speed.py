@@ -173,6 +173,18 @@ def level_table() -> str:
                    f"{detect:.2f}", f"{switch:.2f}", f"{switch / detect:.2f}"]])  # fmt: skip
 
 
+def levels_cost_table(repeats: int = 5) -> str:
+    """What the repetition and activity levels add to Detect on the CMU-sized take: ``core.segment``'s own
+    timings at the repetition level (median of runs), the activities and the repetition level's structure
+    (kinds, bouts, loops) beside the whole."""
+    X, fps = cmu_take("quaternion")
+    runs = [core.segment(X, fps, level="repetition").timings for _ in range(repeats)]
+    acts, reps, total = (float(np.median([t[k] for t in runs])) for k in ("activities", "kinds", "total"))
+    return table(["frames", "activities ms", "repetition level ms", "Detect ms", "both / Detect"],
+                 [[f"{len(X):,}", f"{acts * 1e3:.0f}", f"{reps * 1e3:.0f}", f"{total * 1e3:.0f}",
+                   f"{(acts + reps) / total:.2f}"]])  # fmt: skip
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="stop the scaling table at 10^5 rows")
@@ -193,6 +205,11 @@ def main() -> None:
     print()
     print("the repetition level from the cache on a take of 100,000 frames:")
     print(level_table())
+    print("target: <= 1 s")
+    print()
+    print("the repetition and activity levels inside Detect, on the CMU-sized take:")
+    print(levels_cost_table())
+    print("target: both <= half of Detect")
 
 
 if __name__ == "__main__":

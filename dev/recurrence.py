@@ -52,6 +52,7 @@ ALIKE = 0.2
 DRIFT = 1.5
 #: moments a repetition's path is sampled at, to compare it with its neighbour
 POINTS = 16
+DEBUG = False
 #: ... aligned within this many moments of each other: a repetition may linger, not hold a pause the other lacks
 BAND = 3
 #: the fewest repetitions a bout holds
@@ -214,6 +215,8 @@ def _chains(Y: np.ndarray, lags: np.ndarray) -> list[list[int]]:
             continue
         starts = _grow(Y, [t, t + period], free)
         onset = _onset(U, lags, starts)
+        if DEBUG:
+            print('seed', t, period, starts, 'onset', onset)
         if onset < starts[0]:
             phased = [onset]
             while phased[-1] < starts[-1] - (starts[-1] - starts[-2]) / 2:
@@ -250,18 +253,66 @@ def bouts(Z: np.ndarray, fps: float, spans: list[tuple[int, int]] | None = None)
 SNAP = 0.25
 
 
+PHASE = "primitives"
+
+
+def _phased(rows: np.ndarray, strengths: np.ndarray, marks: list[int]) -> list[int]:
+    """``marks`` (a bout's starts and its end, rows) moved by one share of each repetition, the share at which
+    the primitive boundaries met (each the nearest within :data:`SNAP` of a period) are strongest in sum:
+    every repetition starts at the point of its cycle where the body most plainly leaves one movement for the
+    next (a rest, a deep slowing), and where the bout's first repetition starts."""
+    periods = np.diff(marks).astype(float)
+    a, b = marks[0], marks[1]
+    candidates = [0.0] + [(r - a) / (b - a) for r in rows.tolist() if a < r < b]
+
+    def met(share: float) -> tuple[float, list[int]]:
+        at = [m + share * periods[min(k, len(periods) - 1)] for k, m in enumerate(marks)]
+        total, placed = 0.0, []
+        for k, r in enumerate(at):
+            within = SNAP * periods[min(k, len(periods) - 1)]
+            j = int(np.argmin(np.abs(rows - r)))
+            if abs(rows[j] - r) <= within:
+                total += float(strengths[j])
+                placed.append(int(rows[j]))
+            else:
+                placed.append(int(round(r)))
+        return total, placed
+
+    return max((met(share) for share in candidates), key=lambda x: x[0])[1]
+
+
+def _ends(Y: np.ndarray, rows: np.ndarray, rep: list[int]) -> list[int]:
+    """``rep`` (starts and end, rows) with one more repetition at either end when it follows its neighbour's
+    path (:func:`_alike` within :data:`ALIKE`), each starting or ending on the primitive boundary nearest a
+    period on: moved to another point of its cycle, a bout may have left a whole repetition out."""
+    first = rep[0] - (rep[1] - rep[0])
+    c = _snap(rows, first, SNAP * (rep[1] - rep[0]))
+    if c >= 0 and _alike(Y, c, rep[0], rep[1]) <= ALIKE:
+        rep = [c, *rep]
+    last = rep[-1] + (rep[-1] - rep[-2])
+    c = _snap(rows, last, SNAP * (rep[-1] - rep[-2]))
+    if c < len(Y) and _alike(Y, rep[-2], rep[-1], c) <= ALIKE:
+        rep = [*rep, c]
+    return rep
+
+
 def cuts(seg, R: np.ndarray | None = None) -> tuple[np.ndarray, list[tuple[int, int, int]]]:
     """The repetition level of a segmented take (a :class:`core.Segmentation` at the primitive level) from
     its recurrence, read in ``R`` (default its detail): the cuts (rows), and every bout as (first row, last
     row, repetitions); each start moved onto the nearest primitive boundary within :data:`SNAP` of its period,
     and outside bouts the rests (primitive boundaries of 90 degrees or more) kept."""
     rows = np.array([0, *seg.boundaries.tolist(), seg.frames - 1], dtype=np.int64)
-    found = bouts(seg.detail if R is None else R, seg.fps)
+    power = np.array([0.0, *seg.strengths.tolist(), 0.0])
+    Y = seg.detail if R is None else R
+    found = bouts(Y, seg.fps)
     marks: set[int] = set()
     inside = np.zeros(seg.frames, dtype=bool)
     spans = []
     for bout in found:
         rep = [*bout.starts.tolist(), bout.end]
+        if PHASE == "primitives":
+            rep = [min(r, seg.frames - 1) for r in _phased(rows, power, rep)]
+            rep = _ends(Y, rows, rep)
         periods = np.diff(rep)
         placed = sorted({_snap(rows, r, SNAP * float(periods[min(k, len(periods) - 1)])) for k, r in enumerate(rep)})
         if len(placed) - 1 < MIN_REPEATS:

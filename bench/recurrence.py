@@ -48,12 +48,29 @@ def coverage() -> list[float]:
     return (inside / total).tolist()
 
 
+def gait() -> list[tuple[str, int, list[float], list[int]]]:
+    """Per bundled walk and take of jumps: its cycles (from the feet, bench/repetitions.py), and per engine
+    the phase-free F1 against the cycle starts and the repetitions found."""
+    takes = [(n, X, fps, [t]) for n, (X, fps, t) in ((n, repetitions.gait(n)) for n in repetitions.WALKS)]
+    takes += [(n, *repetitions.jumps(n)) for n in repetitions.JUMPS]
+    out = []
+    for name, X, fps, runs in takes:
+        period = float(np.median(np.concatenate([np.diff(r) for r in runs])))
+        seg = core.segment(X, fps)
+        shipped = seg.at(level="repetition")
+        found, bouts = recurrence.cuts(seg)
+        f1 = [repetitions._cycles_f1(c, fps, runs, period) for c in (shipped.boundaries, found)]
+        out.append((name, sum(len(r) - 1 for r in runs), f1, [shipped.repetition_count, sum(n for *_, n in bouts)]))
+    return out
+
+
 def table() -> str:
     names = [r.name for r in (*repetitions.REGIMES, *repetitions.LATER)]
     names += [f"other generator: {v.name}" for v in periodic.VARIANTS]
     with ProcessPoolExecutor(2) as pool:
         rows = list(pool.map(_regime, names))
         covered = pool.submit(coverage).result()
+        walks = pool.submit(gait).result()
     out = ["| data | shipped strict | shipped phase-free | recurrence strict | recurrence phase-free | chance |",
            "|---|---:|---:|---:|---:|---:|"]  # fmt: skip
     for name, (ours, theirs) in rows:
@@ -62,6 +79,9 @@ def table() -> str:
     worst = [min(r[i]["free"] for n, r in rows if not n.startswith("other")) for i in range(2)]
     out.append(f"| worst regime of the generator | | {worst[0]:.3f} | | {worst[1]:.3f} | |")
     out.append(f"| cmu_exercises: share of frames inside bouts | | {covered[0]:.3f} | | {covered[1]:.3f} | |")
+    for name, cycles, f1, found in walks:
+        out.append(f"| {name}, {cycles} cycles from the feet: phase-free F1 (repetitions found) | | {f1[0]:.3f} "
+                   f"({found[0]}) | | {f1[1]:.3f} ({found[1]}) | |")  # fmt: skip
     return "\n".join(out)
 
 

@@ -41,7 +41,7 @@ import numpy as np
 
 #: the trajectory is compared with itself at this rate (Hz): the filtered motion holds nothing faster than
 #: a few hertz, and the cost falls with its square
-RATE_HZ = 20.0
+RATE_HZ = 30.0
 #: the shortest and longest period looked for (seconds): 4 beats a second to a task of 12 s
 MIN_PERIOD_S = 0.25
 MAX_PERIOD_S = 12.0
@@ -253,7 +253,8 @@ def bouts(Z: np.ndarray, fps: float, spans: list[tuple[int, int]] | None = None)
 SNAP = 0.25
 
 
-PHASE = "primitives"
+PHASE = "none"
+SEEDS = "primitives"
 
 
 def _phased(rows: np.ndarray, strengths: np.ndarray, marks: list[int]) -> list[int]:
@@ -275,7 +276,7 @@ def _phased(rows: np.ndarray, strengths: np.ndarray, marks: list[int]) -> list[i
                 total += float(strengths[j])
                 placed.append(int(rows[j]))
             else:
-                placed.append(int(round(r)))
+                placed.append(round(r))
         return total, placed
 
     return max((met(share) for share in candidates), key=lambda x: x[0])[1]
@@ -304,7 +305,10 @@ def cuts(seg, R: np.ndarray | None = None) -> tuple[np.ndarray, list[tuple[int, 
     rows = np.array([0, *seg.boundaries.tolist(), seg.frames - 1], dtype=np.int64)
     power = np.array([0.0, *seg.strengths.tolist(), 0.0])
     Y = seg.detail if R is None else R
-    found = bouts(Y, seg.fps)
+    if SEEDS == "primitives":
+        found = [Bout(np.array(b[:-1]), b[-1]) for b in bouts_from(Y, seg.fps, rows[:-1])]
+    else:
+        found = bouts(Y, seg.fps)
     marks: set[int] = set()
     inside = np.zeros(seg.frames, dtype=bool)
     spans = []
@@ -330,3 +334,69 @@ def _snap(rows: np.ndarray, r: int, within: float) -> int:
     """``r`` moved onto the nearest of ``rows`` when one lies within ``within`` rows."""
     j = int(np.argmin(np.abs(rows - r)))
     return int(rows[j]) if abs(int(rows[j]) - r) <= within else int(r)
+
+
+#: a way comes back where its trace lies within this share of how far it went from it since
+RETURN = 0.3
+
+
+def _returns(Y: np.ndarray, at: int, h: int, longest: int) -> int | None:
+    """The first row after ``at`` where the way the body goes comes back to the way it went at ``at`` (rows
+    ``at - h .. at + h`` against as many about that row): the first local minimum of that distance that lies
+    within :data:`RETURN` of the farthest the way went before it; None when it never does within ``longest``
+    rows."""
+    n = len(Y)
+    hi = min(n - 1 - h, at + longest)
+    lo = at + max(2, h)
+    if hi <= lo or at - h < 0:
+        return None
+    u = np.arange(lo, hi + 1)
+    cost = np.zeros(len(u))
+    for j in range(-h, h + 1):
+        cost += ((Y[u + j] - Y[at + j]) ** 2).sum(axis=1)
+    far = np.maximum.accumulate(cost)
+    inner = np.r_[False, (cost[1:-1] <= cost[:-2]) & (cost[1:-1] <= cost[2:]), False]
+    ok = np.flatnonzero(inner & (cost <= RETURN * RETURN * far))
+    return int(u[ok[0]]) if ok.size else None
+
+
+def chain(Y: np.ndarray, at: int, h: int, longest: int, free: np.ndarray) -> list[int]:
+    """The repetitions that start at ``at`` and go on, each next one where the way comes back
+    (:func:`_returns`), while each follows the path of the one before (:func:`_alike`) in rows no other
+    bout holds: the starts, and last where the last one ends."""
+    starts = [at]
+    while True:
+        u = _returns(Y, starts[-1], h, longest)
+        if u is None or not free[starts[-1] : u].all():
+            break
+        if len(starts) >= 2 and _alike(Y, starts[-2], starts[-1], u) > ALIKE:
+            break
+        starts.append(u)
+    if len(starts) >= 3:  # the first repetition is checked against the second
+        return starts
+    return []
+
+
+def bouts_from(Y: np.ndarray, fps: float, seeds: np.ndarray) -> list[list[int]]:
+    """Bouts read from where the way comes back, each from one of ``seeds`` (rows of ``Y`` at ``fps``): the
+    chain that covers most rows first, then the most of the rest, and so on."""
+    g = step(fps)
+    S = np.asarray(Y, dtype=float)[::g]
+    n = len(S)
+    longest = round(MAX_PERIOD_S * fps / g)
+    h = max(1, round(0.05 * fps / g))
+    free = np.ones(n, dtype=bool)
+    out = []
+    at = sorted({min(round(r / g), n - 1) for r in np.asarray(seeds).tolist()})
+    chains = {r: chain(S, r, h, longest, free) for r in at}  # each seed's chain, made again only when a bout
+    while True:                                               # taken since cuts into it
+        best = max(chains.values(), key=lambda c: (c[-1] - c[0]) if c else -1, default=[])
+        if not best:
+            return sorted(out)
+        free[best[0] : best[-1]] = False
+        out.append([min(r * g, len(Y) - 1) for r in best])
+        for r, c in list(chains.items()):
+            if not free[r]:
+                del chains[r]
+            elif c and not free[c[0] : c[-1]].all():
+                chains[r] = chain(S, r, h, longest, free)

@@ -19,8 +19,7 @@ Y, then Z (extrinsic axes), which is scipy's lowercase ``"xyz"``.
 
 from __future__ import annotations
 
-import warnings
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 
 import numpy as np
 from scipy.spatial.transform import Rotation
@@ -133,46 +132,15 @@ def _euler_quaternions(angles: np.ndarray, order: str) -> np.ndarray:
     return np.column_stack(q)
 
 
-def without_heading(wxyz: np.ndarray, up: Sequence[float]) -> np.ndarray:
-    """(w, x, y, z) rows of a root bone with its turning about ``up`` (the world's vertical in the bone's own
-    rest frame) taken out: ``q = t s`` with ``t`` a turn about ``up``, applied last, and ``s`` the rest (how
-    the body leans and rolls); ``s = t^-1 q`` is returned.  The same movement made facing another way then
-    gives the same features, within a take as across takes, and a body that turns while it moves (a walk
-    round a corner) keeps its limbs' motion.  ``t`` is ``q``'s vector part projected on ``up``, the twist of
-    the swing-twist decomposition."""
-    axis = np.asarray(up, dtype=np.float64)
-    axis = axis / np.linalg.norm(axis)
-    q = np.asarray(wxyz, dtype=np.float64)
-    along = q[:, 1:] @ axis
-    t = np.column_stack([q[:, 0], along[:, None] * axis])
-    norms = np.linalg.norm(t, axis=1, keepdims=True)
-    # a half turn about an axis at right angles to up has no twist: no turn about up is taken out
-    t = np.where(norms > 1e-12, t / np.maximum(norms, 1e-300), np.array([1.0, 0, 0, 0]))
-    inverse = (t[:, 0], -t[:, 1], -t[:, 2], -t[:, 3])
-    return np.column_stack(_multiply(inverse, tuple(q.T)))
-
-
-def bone_features(values: np.ndarray, mode: str, representation: str = "quaternion",
-                  up: Sequence[float] | None = None) -> np.ndarray:  # fmt: skip
+def bone_features(values: np.ndarray, mode: str, representation: str = "quaternion") -> np.ndarray:
     """One bone's rotation channels -> continuous feature columns.
 
     ``"quaternion"``: four columns (w, x, y, z) with sign continuity, without flips (:func:`without_flips`).
     ``"euler"``: the three Euler angles, unwrapped per channel; Euler input
     keeps its own angles, other modes are converted to XYZ Euler first.
-    ``up``, for a root bone: its turning about the world's vertical (``up`` in its own rest frame) is taken
-    out first (:func:`without_heading`).
     """
     values = np.asarray(values, dtype=np.float64)
     _check_mode(mode, values)
-    if up is not None:
-        wxyz = without_heading(_wxyz(values, mode), up)
-        if representation == "quaternion":
-            return without_flips(continuous_quaternions(wxyz))
-        values, mode = wxyz, "QUATERNION"
-        if representation == "euler":
-            with warnings.catch_warnings():  # a lean of 90 degrees has no unique Euler triple: any one will do
-                warnings.simplefilter("ignore", UserWarning)
-                return np.unwrap(to_rotation(values, mode).as_euler("xyz"), axis=0)
     if representation == "quaternion":
         if mode == "QUATERNION":
             wxyz = values
@@ -187,15 +155,6 @@ def bone_features(values: np.ndarray, mode: str, representation: str = "quaterni
     raise ValueError(f"unknown representation {representation!r}; expected one of {', '.join(REPRESENTATIONS)}")
 
 
-def _wxyz(values: np.ndarray, mode: str) -> np.ndarray:
-    """(w, x, y, z) rows of one bone's rotation channels in ``mode``."""
-    if mode == "QUATERNION":
-        return values
-    if mode in EULER_ORDERS:
-        return _euler_quaternions(values, mode)
-    return to_rotation(values, mode).as_quat()[:, [3, 0, 1, 2]]
-
-
 def euler_to_quaternion(angles: np.ndarray, order: str) -> np.ndarray:
     """Euler angles (frames x 3, radians, Blender order name) -> sign-continuous (w, x, y, z): the same
     rotations, flips and all."""
@@ -206,10 +165,9 @@ def euler_to_quaternion(angles: np.ndarray, order: str) -> np.ndarray:
     return continuous_quaternions(_euler_quaternions(angles, order))
 
 
-def stack(bones: Iterable[tuple], representation: str = "quaternion") -> np.ndarray:
-    """Concatenate the features of ``(values, mode)`` pairs into one (frames x dims) matrix; a root bone comes
-    as ``(values, mode, up)`` (:func:`bone_features`)."""
-    columns = [bone_features(values, mode, representation, *rest) for values, mode, *rest in bones]
+def stack(bones: Iterable[tuple[np.ndarray, str]], representation: str = "quaternion") -> np.ndarray:
+    """Concatenate the features of ``(values, mode)`` pairs into one (frames x dims) matrix."""
+    columns = [bone_features(values, mode, representation) for values, mode in bones]
     if not columns:
         raise ValueError("no rotations to build features from")
     return np.hstack(columns)

@@ -37,15 +37,14 @@ class Take:
     fps: float = FPS
 
     def features(self, representation: str = "quaternion") -> np.ndarray:
-        """Every bone's rotation as features (:func:`core.features.stack`), the root's translation and heading
-        left out."""
+        """Every bone's rotation as features (:func:`core.features.stack`), the root's translation left out."""
         bones = []
         for bone, names in self.channels.items():
             xyz = np.zeros((len(self.labels), 3))
             for i, name in enumerate(names):
                 if name.startswith("r"):
                     xyz[:, "xyz".index(name[1])] = np.radians(self.angles[bone][:, i])
-            bones.append((xyz, "XYZ", *([(0.0, 1.0, 0.0)] if bone == "root" else [])))  # CMU's vertical: Y
+            bones.append((xyz, "XYZ"))
         return features.stack(bones, representation)
 
 

@@ -35,16 +35,9 @@ class Take:
         cols = dict(zip(joint.order[::-1], joint.rotation_channels))
         return np.radians(self.motion[:, [cols[a] for a in axes]])
 
-    def bones(self) -> list[tuple]:
-        """``(angles, order)`` per joint with rotations, the input of :func:`core.features.stack`; the root
-        as ``(angles, order, up)``, BVH's vertical being Y (as Blender's importer reads it), so its heading
-        is taken out as the add-on takes it out."""
-        return [(self.rotations(j), j.order, *([UP] if i == 0 else []))
-                for i, j in enumerate(self.joints) if j.rotation_channels]  # fmt: skip
-
-
-#: the world's vertical in a BVH file's frame
-UP = (0.0, 1.0, 0.0)
+    def bones(self) -> list[tuple[np.ndarray, str]]:
+        """``(angles, order)`` per joint with rotations, the input of :func:`core.features.stack`."""
+        return [(self.rotations(j), j.order) for j in self.joints if j.rotation_channels]
 
 
 def read(path: str | Path) -> Take:

@@ -109,16 +109,6 @@ def _columns(channels: dict[int, bpy.types.FCurve], frames: np.ndarray, current,
     )
 
 
-def root_up(pb: bpy.types.PoseBone) -> tuple[float, float, float] | None:
-    """For a root bone (no parent), the armature's vertical (its Z) in the bone's own rest frame, about which
-    its heading is taken out of the features (:func:`core.features.without_heading`); None for any other."""
-    if pb.parent is not None:
-        return None
-    rest = np.array(pb.bone.matrix_local.to_3x3(), dtype=np.float64)
-    rest /= np.linalg.norm(rest, axis=0, keepdims=True)
-    return tuple(np.linalg.solve(rest, [0.0, 0.0, 1.0]).tolist())
-
-
 def read(
     obj: bpy.types.Object,
     *,
@@ -224,7 +214,7 @@ def read_steps(
         if not np.all(np.isfinite(values)):
             raise ActionError(f"bone '{pb.name}' has NaN or infinite keys in '{action.name}'")
         try:
-            blocks.append(core_features.bone_features(values, mode, representation, root_up(pb)))
+            blocks.append(core_features.bone_features(values, mode, representation))
         except ValueError as exc:
             raise ActionError(f"bone '{pb.name}': {exc}") from None
         names.append(pb.name)

@@ -35,10 +35,7 @@ def reference_features(ext, obj: bpy.types.Object, representation: str = "quater
                 for f in frames
             ]
         )
-        up = None
-        if pb.parent is None:  # the root's heading is left out: the armature's Z in the bone's rest frame
-            up = np.linalg.solve(np.array(pb.bone.matrix_local.to_3x3()), [0.0, 0.0, 1.0])
-        columns.append(ext.core.features.bone_features(values, pb.rotation_mode, representation, up))
+        columns.append(ext.core.features.bone_features(values, pb.rotation_mode, representation))
     return np.hstack(columns), first
 
 

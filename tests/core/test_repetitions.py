@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import warnings
 
 import numpy as np
 import pytest
@@ -517,30 +516,3 @@ def test_a_take_has_the_same_loops_at_120_and_at_60_fps(name: str) -> None:
     assert full.repetition_count == half.repetition_count >= 3
     assert full.loop_count == half.loop_count >= 1
     assert full.loops.tolist() == half.loops.tolist()
-
-
-def turned(take: bvh.Take, degrees: float) -> list[tuple]:
-    """``take``'s bones with the root turned by ``degrees`` about the vertical, as if recorded facing another way."""
-    angles, order, up = take.bones()[0]
-    axes = ["XYZ".index(a) for a in order]
-    root = Rotation.from_rotvec(np.radians(degrees) * np.asarray(up)) * Rotation.from_euler(order.lower(),
-                                                                                            angles[:, axes])
-    with warnings.catch_warnings():  # a root leaning 90 degrees has no unique Euler triple: any one will do
-        warnings.simplefilter("ignore", UserWarning)
-        again = np.unwrap(root.as_euler(order.lower()), axis=0)[:, [order.index(a) for a in "XYZ"]]
-    return [(again, order, up), *take.bones()[1:]]
-
-
-def test_kinds_do_not_change_with_the_body_s_heading_within_a_take_or_across_takes():
-    # 12_01, then the same walk facing 90 degrees to the left: one take whose halves differ only in heading
-    take = bvh.read(DATA / "12_01.bvh")
-    ahead, left = features.stack(take.bones()), features.stack(turned(take, 90))
-    assert np.abs(ahead - left).max() < 1e-6  # the root's heading is not among the features
-    seg = core.segment(np.vstack([ahead, left]), take.fps)
-    half = len(ahead)
-    starts = np.array([a for a, _ in seg.segments])
-    first, second = seg.kinds[starts < half - 10], seg.kinds[starts >= half + 10]
-    assert set(second.tolist()) <= set(first.tolist())
-    # how the body leans is kept: tilted forwards by 20 degrees it is another pose
-    tilted = [(np.radians([20.0, 0.0, 0.0]) + take.bones()[0][0], *take.bones()[0][1:]), *take.bones()[1:]]
-    assert np.abs(features.stack(tilted) - ahead).max() > 0.05

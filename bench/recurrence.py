@@ -56,7 +56,7 @@ def gait() -> list[tuple[str, int, list[float], list[int]]]:
     out = []
     for name, X, fps, runs in takes:
         period = float(np.median(np.concatenate([np.diff(r) for r in runs])))
-        seg = core.segment(X, fps)
+        seg = core.segment(X, fps, heading=repetitions.ROOT)
         shipped = seg.at(level="repetition")
         found, bouts = recurrence.cuts(seg)
         f1 = [repetitions._cycles_f1(c, fps, runs, period) for c in (shipped.boundaries, found)]

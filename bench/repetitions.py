@@ -329,10 +329,11 @@ def periodic_cuts(Z: np.ndarray, fps: float) -> np.ndarray:
 METHODS = ("hcc+ repetitions", "hcc+", "hcc", "velocity", "curvature", "periodicity")
 
 
-def cuts(method: str, X: np.ndarray, fps: float) -> tuple[np.ndarray, core.Segmentation]:
-    """A method's cuts on a take (the periodicity baseline reads the default segmentation's trajectory)."""
+def cuts(method: str, X: np.ndarray, fps: float, heading: range | None = None) -> tuple[np.ndarray, core.Segmentation]:
+    """A method's cuts on a take (the periodicity baseline reads the default segmentation's trajectory);
+    ``heading``: the columns that turn with the body's heading, which the kinds are read without."""
     if method == "hcc+ repetitions":
-        seg = core.segment(X, fps, level="repetition")
+        seg = core.segment(X, fps, level="repetition", heading=heading)
         return seg.boundaries, seg
     if method == "recurrence":
         seg = core.segment(X, fps)
@@ -614,6 +615,11 @@ def _cycles_f1(found: np.ndarray, fps: float, runs: list[np.ndarray], period: fl
     return 2 * matched / (predicted + reference) if predicted + reference else 1.0
 
 
+#: a BVH's root joint comes first: its four quaternion columns turn with the body's heading, as the add-on reads
+#: them (``core.segment(..., heading=...)``)
+ROOT = range(4)
+
+
 def gait_table() -> str:
     """Per walk and per take of jumps: the cycles the feet give, the repetitions found, and every method's
     phase-free F1 against the cycle starts (inside each run of cycles), at a quarter of the median cycle
@@ -628,7 +634,7 @@ def gait_table() -> str:
         cells = []
         found_reps = 0
         for method in METHODS:
-            found, seg = cuts(method, X, fps)
+            found, seg = cuts(method, X, fps, heading=ROOT)
             cells.append(f"{_cycles_f1(found, fps, runs, period):.3f}")
             if method == METHODS[0]:
                 found_reps = int((seg.repetitions > 0).sum())

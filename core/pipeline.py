@@ -6,6 +6,7 @@ import dataclasses
 import itertools
 import time
 from collections import Counter
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -46,7 +47,8 @@ class Segmentation:
     #: has a faster rhythm, :data:`core.tempo.TEMPO_FACTOR` x its tempo (:func:`core.tempo.cutoffs`)
     cutoff_hz: float = 0.0
     #: the filtered rows about their mean pose on nearly every principal component (frames x components, see
-    #: :data:`core.pca.DETAIL_VARIANCE`): what kinds across takes are read in
+    #: :data:`core.pca.DETAIL_VARIANCE`), without the columns that turn with the heading when the take says which
+    #: (``segment(..., heading=...)``): what kinds across takes are read in
     detail: np.ndarray | None = field(default=None, repr=False)
     #: the components the detail is in (components x feature columns)
     basis: np.ndarray | None = field(default=None, repr=False)
@@ -70,6 +72,10 @@ class Segmentation:
     repetitions: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=np.int64))
     #: per segment: whether the repetition it is (or lies in) is a loop, its last pose back at its first
     loops: np.ndarray = field(default_factory=lambda: np.zeros(1, dtype=bool))
+    #: the filtered rows on the principal components of every column but those that turn with the body's heading
+    #: (``segment(..., heading=...)``: a root bone's rotation), where a take's kinds are read, so the same
+    #: movement facing another way is one kind; None: the trajectory
+    kinds_space: np.ndarray | None = field(default=None, repr=False)
     #: the take's activities (:mod:`core.activities`), found once from the filtered rows: the activity level's
     #: cuts, whatever the granularity
     activities: activities.Activities | None = field(default=None, repr=False)
@@ -129,7 +135,8 @@ class Segmentation:
             cut = _activities(self.activities, self.grouped_activities)
         else:
             rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
-            cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped, self.fps)
+            cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped, self.fps,
+                             self.kinds_space)
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
@@ -234,15 +241,16 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
 
 def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray,
                grouped: tuple[np.ndarray, np.ndarray, tuple] | None = None,
-               fps: float = 60.0) -> dict[str, Any]:  # fmt: skip
+               fps: float = 60.0, space: np.ndarray | None = None) -> dict[str, Any]:  # fmt: skip
     """The boundaries, strengths, kinds (and their patterns), bouts, repetition numbers and loops of a take at
     ``level``, from its primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those
-    primitives, with patterns numbered across takes)."""
+    primitives, with patterns numbered across takes); kinds read in ``space`` (default ``Z``)."""
     prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
-    paths = kinds.paths(Z, prims)
+    space = Z if space is None else space
+    paths = kinds.paths(space, prims)
     same = grouped is not None and np.array_equal(grouped[0], rows)
     kind = grouped[1] if same else kinds.cluster(paths)
-    found = repetitions.level(Z, prims, kind, strengths, paths, fps)
+    found = repetitions.level(Z, prims, kind, strengths, paths, fps, space=space)
     if level == "primitive":
         spread = {k: np.repeat(v, found.count) for k, v in
                   (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip
@@ -286,11 +294,16 @@ def _activities(found: activities.Activities | None, grouped: np.ndarray | None 
     }
 
 
-def segment(features: np.ndarray, fps: float, settings: Settings | None = None, **overrides: Any) -> Segmentation:
+def segment(features: np.ndarray, fps: float, settings: Settings | None = None, *,
+            heading: Sequence[int] | None = None, **overrides: Any) -> Segmentation:  # fmt: skip
     """Segment a take given as feature rows (frames x dims) sampled at ``fps``.
 
     ``settings`` (default :class:`Settings`) with any field replaced by a
-    keyword of the same name: ``segment(X, 120, method="hcc")``.
+    keyword of the same name: ``segment(X, 120, method="hcc")``.  ``heading``:
+    the columns that turn with the body's heading (a root bone's rotation, as
+    the add-on reads it): the cuts read them, and the kinds are read without
+    them (:attr:`Segmentation.kinds_space`), so a movement is one kind
+    whichever way the body faces.
     """
     start = time.perf_counter()
     settings = (settings or Settings()).replace(**overrides)
@@ -304,18 +317,24 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     row_cutoffs = tempo.per_row(columns, fps, settings)
     filtered, cutoff = tempo.filtered(columns, fps, settings, row_cutoffs)
     t1 = time.perf_counter()
-    reduction = reduce(filtered, settings.variance, tempo.rhythms(row_cutoffs, settings.cutoff_hz))
-    basis = np.zeros((reduction.detail.shape[1], X.shape[1]))
-    basis[:, moving if moving.size else [0]] = reduction.detail_axes
+    rhythms = tempo.rhythms(row_cutoffs, settings.cutoff_hz)
+    reduction = reduce(filtered, settings.variance, rhythms)
     centre = X[0].astype(float)
     centre[moving if moving.size else [0]] = filtered.mean(axis=0)
+    # kinds, a take's own and across takes, are read without the columns that turn with the heading
+    kept = _without(X.shape[1], moving, heading)
+    faced = reduction if kept is None else reduce(filtered[:, kept], settings.variance, rhythms)
+    columns = (moving if moving.size else np.array([0])) if kept is None else moving[kept]
+    basis = np.zeros((faced.detail.shape[1], X.shape[1]))
+    basis[:, columns] = faced.detail_axes
     t2 = time.perf_counter()
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
     found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail)
     t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
-           _structure(reduction.Z, settings.level, rows, strengths, fps=fps))  # fmt: skip
+           _structure(reduction.Z, settings.level, rows, strengths, fps=fps,
+                      space=None if kept is None else faced.Z))  # fmt: skip
     t5 = time.perf_counter()
     return Segmentation(
         **cut,
@@ -329,8 +348,20 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
                  "total": t5 - start},
         trajectory=reduction.Z,
         levels=levels,
-        detail=reduction.detail,
+        detail=faced.detail,
         basis=basis,
         centre=centre,
         activities=found,
+        kinds_space=None if kept is None else faced.Z,
     )
+
+
+def _without(columns: int, moving: np.ndarray, heading: Sequence[int] | None) -> np.ndarray | None:
+    """Which of the ``moving`` columns kinds are read in: all but ``heading`` (a mask over ``moving``), or None
+    when no moving column is left out (or none would be left)."""
+    if heading is None or not len(heading) or not moving.size:
+        return None
+    out = np.zeros(columns, dtype=bool)
+    out[np.asarray(list(heading), dtype=np.int64)] = True
+    keep = ~out[moving]
+    return keep if keep.any() and not keep.all() else None

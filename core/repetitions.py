@@ -368,18 +368,20 @@ def _seam(before: list[tuple[int, int]], after: list[tuple[int, int]], edges: np
 
 
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
-          paths: np.ndarray | None = None, fps: float = 60.0, loop_s: float | None = None) -> Level:  # fmt: skip
+          paths: np.ndarray | None = None, fps: float = 60.0, loop_s: float | None = None,
+          space: np.ndarray | None = None) -> Level:  # fmt: skip
     """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
-    strengths of the boundaries between them (``paths``: the primitives' :func:`core.kinds.paths`, when the
-    caller has them)."""
+    strengths of the boundaries between them (``paths``: the primitives' :func:`core.kinds.paths` in
+    ``space``, the rows kinds are read in, default ``Z``, when the caller has them)."""
     s = speed(Z)
     m = len(segments)
     rows = np.array([a for a, _ in segments] + ([segments[-1][1]] if m else []), dtype=np.int64)
     edges = np.full(m + 1, np.inf)
     edges[1:m] = strengths
     rests = edges >= REST_STRENGTH
-    P = _kinds.paths(Z, segments) if paths is None else paths
-    found = joined(bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]), Z, rows, edges) if m else []
+    space = Z if space is None else space
+    P = _kinds.paths(space, segments) if paths is None else paths
+    found = joined(bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]), space, rows, edges) if m else []
     owner = np.full(m, -1)
     number = np.zeros(m, dtype=np.int64)
     heads = np.zeros(m + 1, dtype=bool)  # heads[j]: a segment of this level starts at primitive j

@@ -34,6 +34,15 @@ class Take:
     first_frame: int
     bones: tuple[str, ...]
     columns: tuple[tuple[str, str], ...]
+    #: the bones read that have no parent: their rotation turns with the body's heading
+    roots: tuple[str, ...] = ()
+
+    @property
+    def heading(self) -> list[int]:
+        """The columns that turn with the body's heading: the root bones' rotation (not their location), which
+        the kinds are read without (``core.segment(..., heading=...)``)."""
+        return [i for i, (bone, channel) in enumerate(self.columns)
+                if bone in self.roots and not channel.startswith("location")]  # fmt: skip
 
 
 def _unescape(name: str) -> str:
@@ -224,7 +233,8 @@ def read_steps(
         if not np.all(np.isfinite(loc)):
             raise ActionError(f"bone '{root.name}' has NaN or infinite location keys")
         blocks.append(core_features.root_location(loc, np.hstack(blocks)))
-    return Take(np.hstack(blocks), int(frames[0]), tuple(names), _labels(plan, representation))
+    roots = tuple(pb.name for pb, *_ in used if pb.parent is None)
+    return Take(np.hstack(blocks), int(frames[0]), tuple(names), _labels(plan, representation), roots)
 
 
 class _Checksum:

@@ -31,3 +31,25 @@ def with_legs_swapped(text: str) -> str:
         v = line.split()
         rows.append(" ".join(v[:ac] + v[bc : bc + bn] + v[ac : ac + an] + v[bc + bn :]) if v else line)
     return "\n".join(head + rows) + "\n"
+
+
+def with_a_turned_copy(text: str, degrees: float = 90.0) -> str:
+    """A BVH file's text with its motion played twice: as it is, then with the whole body turned by ``degrees``
+    about the vertical (BVH's Y): the root's rotation and position turned, every other joint as it was."""
+    import numpy as np
+    from scipy.spatial.transform import Rotation
+
+    lines = text.splitlines()
+    motion = next(i for i, line in enumerate(lines) if line.strip() == "MOTION")
+    root = next(line.split() for line in lines[:motion] if line.split()[:1] == ["CHANNELS"])
+    names = root[2:]
+    assert names[:3] == ["Xposition", "Yposition", "Zposition"], "the root must lead with its position"
+    order = "".join(n[0] for n in names[3:6])
+    rows = np.array([[float(v) for v in line.split()] for line in lines[motion + 3 :] if line.strip()])
+    turn = Rotation.from_euler("y", degrees, degrees=True)
+    again = rows.copy()
+    again[:, 0:3] = turn.apply(rows[:, 0:3])
+    again[:, 3:6] = (turn * Rotation.from_euler(order, rows[:, 3:6], degrees=True)).as_euler(order, degrees=True)
+    head = [*lines[: motion + 1], f"Frames: {2 * len(rows)}", lines[motion + 2]]
+    body = [" ".join(f"{v:.5f}" for v in row) for row in (*rows, *again)]
+    return "\n".join(head + body) + "\n"

@@ -39,6 +39,21 @@ def reference_features(ext, obj: bpy.types.Object, representation: str = "quater
     return np.hstack(columns), first
 
 
+def reference_heading(obj: bpy.types.Object, representation: str = "quaternion") -> list[int]:
+    """The columns of :func:`reference_features` that turn with the body's heading: its root bones' rotation."""
+    curves = {fc.data_path for fc in fcurves(obj)}
+    out, at = [], 0
+    width = 4 if representation == "quaternion" else 3
+    for pb in obj.pose.bones:
+        path, _ = PATHS.get(pb.rotation_mode, ("rotation_euler", 3))
+        if f'pose.bones["{pb.name}"].{path}' not in curves:
+            continue
+        if pb.parent is None:
+            out += list(range(at, at + width))
+        at += width
+    return out
+
+
 def scene_fps(scene) -> float:
     return scene.render.fps / scene.render.fps_base
 
@@ -122,7 +137,7 @@ def test_markers_are_core_segment_of_the_same_features(ext, fresh, name: str, op
     got = [m.frame for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)]
     assert len(got) > 0
     np.testing.assert_array_equal(got, expected)
-    want = ext.core.segment(features, scene_fps(fresh)).kinds
+    want = ext.core.segment(features, scene_fps(fresh), heading=reference_heading(obj)).kinds
     names = [m.name for m in sorted(fresh.timeline_markers, key=lambda m: m.frame)][:2]
     assert names == [f"prim_002_k{want[1]}", f"prim_003_k{want[2]}"]  # the segment it starts, and its kind
     result = bpy.context.window_manager.mocapseg_result

@@ -10,10 +10,10 @@ import sys
 import bpy
 import numpy as np
 import pytest
-from test_extension import reference_features, scene_fps
+from test_extension import reference_features, reference_heading, scene_fps
 
 from blender_helpers import count_reads, import_bvh, key_snapshot, markers, select_owner
-from testdata import DATA, with_legs_swapped
+from testdata import DATA, with_a_turned_copy, with_legs_swapped
 
 
 def test_cut_at_repetitions_comes_from_the_cache_and_names_kinds_and_repetitions(ext, fresh, monkeypatch) -> None:
@@ -21,7 +21,7 @@ def test_cut_at_repetitions_comes_from_the_cache_and_names_kinds_and_repetitions
     features, first = reference_features(ext, obj)
     reads = count_reads(ext, monkeypatch)
     assert bpy.ops.mocapseg.detect_boundaries() == {"FINISHED"}
-    prims = ext.core.segment(features, scene_fps(fresh))
+    prims = ext.core.segment(features, scene_fps(fresh), heading=reference_heading(obj))
     names = [n for n, _ in sorted(markers(fresh), key=lambda m: m[1])]
     assert names == [f"prim_{i:03d}_k{k}" for i, k in enumerate(prims.kinds[1:].tolist(), start=2)]
     fresh.mocapseg.level = "repetition"
@@ -264,3 +264,17 @@ def test_a_granularity_that_cuts_other_primitives_after_group_takes_says_the_kin
     assert "not those Group Takes shared" in result.note
     fresh.mocapseg.min_length = 0.0  # back: the primitives grouped, and their shared kinds
     assert result.note == "" and [p.kind for p in result.primitives] == shared
+
+
+def test_a_walk_and_the_same_walk_facing_another_way_in_one_take_share_their_kinds(ext, fresh, tmp_path) -> None:
+    path = tmp_path / "12_01_turned.bvh"
+    path.write_text(with_a_turned_copy((DATA / "12_01.bvh").read_text()))
+    assert bpy.ops.import_anim.bvh(filepath=str(path), update_scene_fps=True) == {"FINISHED"}
+    obj = bpy.context.view_layer.objects.active
+    seg = ext.mocapseg_addon.api.segment(obj)
+    half = seg.frames // 2
+    starts = np.array([a for a, _ in seg.segments])
+    first, second = seg.kinds[starts < half - 10].tolist(), seg.kinds[starts >= half + 10].tolist()
+    assert set(second) <= set(first) and len(set(second)) >= 3
+    reps = seg.at(level="repetition")
+    assert reps.repetition_count >= 4 and len(set(reps.kinds[reps.repetitions > 0].tolist())) == 1

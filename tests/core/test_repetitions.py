@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+import warnings
 
 import numpy as np
 import pytest
@@ -516,3 +517,35 @@ def test_a_take_has_the_same_loops_at_120_and_at_60_fps(name: str) -> None:
     assert full.repetition_count == half.repetition_count >= 3
     assert full.loop_count == half.loop_count >= 1
     assert full.loops.tolist() == half.loops.tolist()
+
+
+def turned(take: bvh.Take, degrees: float) -> list[tuple[np.ndarray, str]]:
+    """``take``'s bones with the root turned by ``degrees`` about BVH's vertical (Y), as if recorded facing
+    another way."""
+    (angles, order), *rest = take.bones()
+    axes = ["XYZ".index(a) for a in order]
+    root = Rotation.from_euler("y", degrees, degrees=True) * Rotation.from_euler(order.lower(), angles[:, axes])
+    with warnings.catch_warnings():  # a root leaning 90 degrees has no unique Euler triple: any one will do
+        warnings.simplefilter("ignore", UserWarning)
+        again = np.unwrap(root.as_euler(order.lower()), axis=0)[:, [order.index(a) for a in "XYZ"]]
+    return [(again, order), *rest]
+
+
+def test_kinds_do_not_change_with_the_body_s_heading_within_a_take():
+    # 12_01, then the same walk facing 90 degrees to the left, as one take: read without the root's rotation
+    # (the one column block that turns with the heading), both halves have the same kinds
+    take = bvh.read(DATA / "12_01.bvh")
+    X = np.vstack([features.stack(take.bones()), features.stack(turned(take, 90))])
+    half = len(X) // 2
+
+    def halves(seg: core.Segmentation) -> tuple[list[int], list[int]]:
+        starts = np.array([a for a, _ in seg.segments])
+        return seg.kinds[starts < half - 10].tolist(), seg.kinds[starts >= half + 10].tolist()
+
+    first, second = halves(core.segment(X, take.fps, heading=range(4)))
+    assert set(second) <= set(first) and len(set(second)) >= 3
+    first, second = halves(core.segment(X, take.fps))  # with the root's rotation, the turned half is other kinds
+    assert not set(second) & set(first)
+    # and the gait cycles of both halves are one kind of repetition
+    reps = core.segment(X, take.fps, heading=range(4), level="repetition")
+    assert reps.repetition_count >= 4 and len(set(reps.kinds[reps.repetitions > 0].tolist())) == 1

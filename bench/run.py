@@ -473,19 +473,18 @@ strict" is strict F1 at 1/3 s.
 {built_apart}
 
 **A candidate engine read from the motion's recurrence** (`dev/recurrence.py`, `bench/recurrence.py`; not
-shipped): each repetition found where the trajectory follows the path it took one period before (the
-stretch a period long against the next, about a line through both), grown while each repetition follows
-its neighbour's path (dynamic time warping in a band), without primitives or kinds; its constants set by
-hand on the tuning seeds. Evaluation seeds and the other generator, beside the shipped engine, and the
-share of the exercise takes' frames inside bouts:
+shipped): from every primitive boundary, each next repetition starts where the way the body goes comes
+back to the way it went there, while each repetition follows its neighbour's path (dynamic time warping
+in a band); the chain covering most of the take first, without primitive kinds or a period; its constants
+set by hand on the tuning seeds. Evaluation seeds and the other generator, beside the shipped engine, the
+share of the exercise takes' frames inside bouts, and the bundled walks and jumps against their feet:
 
 {candidate}
 
-It reads the repetitions of the generators about as well phase-free, better where the posture sways, and
-less well in phase (strict); it misses the varying repetitions (a reach, one to three strokes, the return)
-and finds no more of the exercise bouts (twists and toe touches barely repeat in the joint rotations:
-their stretch a period long lies as far from the next as a pick-and-place recording's movements do). So
-the shipped engine stays.
+It leads on most of the generators' rows, the varying reaches above all, and trails on the exercise takes,
+on strokes and on 12_01's phase: a rule that gains on one data set and loses on another is not shipped.
+Most of the exercise bouts hold about two cycles of the pose (a twist or a toe touch alternates sides,
+each side the mirror of the other), which no reading of the pose's recurrence counts as repetitions.
 
 **Gait cycles of real walks, and real jumps** (the walks and the forward jumps in `tests/data`): the truth
 is where the left foot comes down, and for the jumps where both feet come down within

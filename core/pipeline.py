@@ -322,8 +322,9 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     centre = X[0].astype(float)
     centre[moving if moving.size else [0]] = filtered.mean(axis=0)
     # kinds, a take's own and across takes, are read without the columns that turn with the heading
-    kept = _without(X.shape[1], moving, heading)
+    kept = _without(moving, heading)
     faced = reduction if kept is None else reduce(filtered[:, kept], settings.variance, rhythms)
+    space = None if kept is None else faced.Z
     columns = (moving if moving.size else np.array([0])) if kept is None else moving[kept]
     basis = np.zeros((faced.detail.shape[1], X.shape[1]))
     basis[:, columns] = faced.detail_axes
@@ -333,8 +334,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail)
     t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
-           _structure(reduction.Z, settings.level, rows, strengths, fps=fps,
-                      space=None if kept is None else faced.Z))  # fmt: skip
+           _structure(reduction.Z, settings.level, rows, strengths, fps=fps, space=space))  # fmt: skip
     t5 = time.perf_counter()
     return Segmentation(
         **cut,
@@ -352,16 +352,14 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
         basis=basis,
         centre=centre,
         activities=found,
-        kinds_space=None if kept is None else faced.Z,
+        kinds_space=space,
     )
 
 
-def _without(columns: int, moving: np.ndarray, heading: Sequence[int] | None) -> np.ndarray | None:
+def _without(moving: np.ndarray, heading: Sequence[int] | None) -> np.ndarray | None:
     """Which of the ``moving`` columns kinds are read in: all but ``heading`` (a mask over ``moving``), or None
     when no moving column is left out (or none would be left)."""
-    if heading is None or not len(heading) or not moving.size:
+    if heading is None or not moving.size:
         return None
-    out = np.zeros(columns, dtype=bool)
-    out[np.asarray(list(heading), dtype=np.int64)] = True
-    keep = ~out[moving]
+    keep = ~np.isin(moving, list(heading))
     return keep if keep.any() and not keep.all() else None

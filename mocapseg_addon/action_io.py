@@ -331,6 +331,6 @@ def in_place(fcurve: bpy.types.FCurve) -> None:
         v = np.empty(2 * n, dtype=np.float32)
         points.foreach_get(attr, v)
         v = v.reshape(n, 2)
-        v[:, 1] -= ramp(v[:, 0]) if attr != "co" else ramp(co[:, 0])
+        v[:, 1] -= ramp(v[:, 0])
         points.foreach_set(attr, v.ravel())
     fcurve.update()

@@ -89,11 +89,9 @@ def _earlier(obj: bpy.types.Object, source: bpy.types.Action) -> tuple[list, lis
     return actions, tracks
 
 
-def _root_locations(obj: bpy.types.Object, action: bpy.types.Action) -> list[bpy.types.FCurve]:
-    """The location curves of ``obj``'s root bones (those with no parent) in ``action``."""
-    paths = {f'pose.bones["{bpy.utils.escape_identifier(b.name)}"].location'
-             for b in obj.data.bones if b.parent is None}  # fmt: skip
-    return [fc for fc in action_io.all_fcurves(action) if fc.data_path in paths]
+def _root_locations(obj: bpy.types.Object) -> set[str]:
+    """The data paths of the location of ``obj``'s root bones (those with no parent)."""
+    return {f'pose.bones["{bpy.utils.escape_identifier(b.name)}"].location' for b in obj.data.bones if b.parent is None}
 
 
 def steps(
@@ -149,6 +147,7 @@ def steps(
         action.name = f"mocapseg-replaced-{i}"
     slot = obj.animation_data.action_slot if action_io.SLOTTED else None
     slot_id = slot.identifier if slot is not None else None
+    roots = _root_locations(obj) if in_place else set()
     template = source.copy()
     made = Primitives()
     made.shortened = shortened
@@ -170,8 +169,8 @@ def steps(
                 if len(k):
                     action_io.write_range(fc, k, span[i], a, b, shift, (v[i], v[i + 1]), added)
             if about[i]["loop"]:
-                if in_place:
-                    for fc in _root_locations(obj, action):
+                for fc in action_io.all_fcurves(action):
+                    if fc.data_path in roots:  # In Place: the root's travel over the loop taken out
                         action_io.in_place(fc)
                 action.use_frame_range = True
                 action.frame_start, action.frame_end = a + shift, b + shift

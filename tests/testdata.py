@@ -1,5 +1,6 @@
 """Where the bundled takes live."""
 
+import warnings
 from pathlib import Path
 
 DATA = Path(__file__).resolve().parent / "data"
@@ -49,7 +50,9 @@ def with_a_turned_copy(text: str, degrees: float = 90.0) -> str:
     turn = Rotation.from_euler("y", degrees, degrees=True)
     again = rows.copy()
     again[:, 0:3] = turn.apply(rows[:, 0:3])
-    again[:, 3:6] = (turn * Rotation.from_euler(order, rows[:, 3:6], degrees=True)).as_euler(order, degrees=True)
+    with warnings.catch_warnings():  # a root leaning 90 degrees has no unique Euler triple: any one will do
+        warnings.simplefilter("ignore", UserWarning)
+        again[:, 3:6] = (turn * Rotation.from_euler(order, rows[:, 3:6], degrees=True)).as_euler(order, degrees=True)
     head = [*lines[: motion + 1], f"Frames: {2 * len(rows)}", lines[motion + 2]]
     body = [" ".join(f"{v:.5f}" for v in row) for row in (*rows, *again)]
     return "\n".join(head + body) + "\n"

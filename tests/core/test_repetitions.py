@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import itertools
-import warnings
 
 import numpy as np
 import pytest
@@ -12,7 +11,7 @@ from scipy.spatial.transform import Rotation
 from mocapseg import core
 from mocapseg.core import features, kinds, repetitions
 from mocapseg.dev import bvh
-from testdata import DATA
+from testdata import DATA, with_a_turned_copy
 
 FPS = 60.0
 
@@ -519,23 +518,13 @@ def test_a_take_has_the_same_loops_at_120_and_at_60_fps(name: str) -> None:
     assert full.loops.tolist() == half.loops.tolist()
 
 
-def turned(take: bvh.Take, degrees: float) -> list[tuple[np.ndarray, str]]:
-    """``take``'s bones with the root turned by ``degrees`` about BVH's vertical (Y), as if recorded facing
-    another way."""
-    (angles, order), *rest = take.bones()
-    axes = ["XYZ".index(a) for a in order]
-    root = Rotation.from_euler("y", degrees, degrees=True) * Rotation.from_euler(order.lower(), angles[:, axes])
-    with warnings.catch_warnings():  # a root leaning 90 degrees has no unique Euler triple: any one will do
-        warnings.simplefilter("ignore", UserWarning)
-        again = np.unwrap(root.as_euler(order.lower()), axis=0)[:, [order.index(a) for a in "XYZ"]]
-    return [(again, order), *rest]
-
-
-def test_kinds_do_not_change_with_the_body_s_heading_within_a_take():
+def test_kinds_do_not_change_with_the_body_s_heading_within_a_take(tmp_path):
     # 12_01, then the same walk facing 90 degrees to the left, as one take: read without the root's rotation
     # (the one column block that turns with the heading), both halves have the same kinds
-    take = bvh.read(DATA / "12_01.bvh")
-    X = np.vstack([features.stack(take.bones()), features.stack(turned(take, 90))])
+    path = tmp_path / "12_01_turned.bvh"
+    path.write_text(with_a_turned_copy((DATA / "12_01.bvh").read_text()))
+    take = bvh.read(path)
+    X = features.stack(take.bones())
     half = len(X) // 2
 
     def halves(seg: core.Segmentation) -> tuple[list[int], list[int]]:

@@ -39,7 +39,7 @@ def coverage() -> list[float]:
     total = 0
     for take in amc.load():
         X = take.features()
-        seg = core.segment(X, take.fps)
+        seg = core.segment(X, take.fps, heading=repetitions.ROOT)
         total += len(X)
         shipped = seg.at(level="repetition")
         inside[0] += sum(b - a for (a, b), bout in zip(shipped.segments, shipped.bouts.tolist(), strict=True)

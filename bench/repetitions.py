@@ -49,7 +49,7 @@ from __future__ import annotations
 import contextlib
 import dataclasses
 import functools
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from types import ModuleType
 
@@ -329,7 +329,8 @@ def periodic_cuts(Z: np.ndarray, fps: float) -> np.ndarray:
 METHODS = ("hcc+ repetitions", "hcc+", "hcc", "velocity", "curvature", "periodicity")
 
 
-def cuts(method: str, X: np.ndarray, fps: float, heading: range | None = None) -> tuple[np.ndarray, core.Segmentation]:
+def cuts(method: str, X: np.ndarray, fps: float,
+         heading: Sequence[int] | None = None) -> tuple[np.ndarray, core.Segmentation]:  # fmt: skip
     """A method's cuts on a take (the periodicity baseline reads the default segmentation's trajectory);
     ``heading``: the columns that turn with the body's heading, which the kinds are read without."""
     if method == "hcc+ repetitions":
@@ -615,8 +616,8 @@ def _cycles_f1(found: np.ndarray, fps: float, runs: list[np.ndarray], period: fl
     return 2 * matched / (predicted + reference) if predicted + reference else 1.0
 
 
-#: a BVH's root joint comes first: its four quaternion columns turn with the body's heading, as the add-on reads
-#: them (``core.segment(..., heading=...)``)
+#: a BVH's root joint comes first, as an AMC's root does (dev/amc.py): its four quaternion columns turn with the
+#: body's heading, as the add-on reads them (``core.segment(..., heading=...)``)
 ROOT = range(4)
 
 

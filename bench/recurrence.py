@@ -39,7 +39,7 @@ def coverage() -> list[float]:
     total = 0
     for take in amc.load():
         X = take.features()
-        seg = core.segment(X, take.fps, heading=repetitions.ROOT)
+        seg = core.segment(X, take.fps, heading=repetitions.ROOT, mirror=take.mirror())
         total += len(X)
         shipped = seg.at(level="repetition")
         inside[0] += sum(b - a for (a, b), bout in zip(shipped.segments, shipped.bouts.tolist(), strict=True)
@@ -56,7 +56,7 @@ def gait() -> list[tuple[str, int, list[float], list[int]]]:
     out = []
     for name, X, fps, runs in takes:
         period = float(np.median(np.concatenate([np.diff(r) for r in runs])))
-        seg = core.segment(X, fps, heading=repetitions.ROOT)
+        seg = core.segment(X, fps, heading=repetitions.ROOT, mirror=repetitions.mirror_of(name))
         shipped = seg.at(level="repetition")
         found, bouts = recurrence.cuts(seg)
         f1 = [repetitions._cycles_f1(c, fps, runs, period) for c in (shipped.boundaries, found)]

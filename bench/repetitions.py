@@ -329,12 +329,13 @@ def periodic_cuts(Z: np.ndarray, fps: float) -> np.ndarray:
 METHODS = ("hcc+ repetitions", "hcc+", "hcc", "velocity", "curvature", "periodicity")
 
 
-def cuts(method: str, X: np.ndarray, fps: float,
-         heading: Sequence[int] | None = None) -> tuple[np.ndarray, core.Segmentation]:  # fmt: skip
+def cuts(method: str, X: np.ndarray, fps: float, heading: Sequence[int] | None = None,
+         mirror: tuple[np.ndarray, np.ndarray] | None = None) -> tuple[np.ndarray, core.Segmentation]:  # fmt: skip
     """A method's cuts on a take (the periodicity baseline reads the default segmentation's trajectory);
-    ``heading``: the columns that turn with the body's heading, which the kinds are read without."""
+    ``heading``: the columns that turn with the body's heading, which the kinds are read without; ``mirror``:
+    the columns' mirror left for right (:func:`core.mirror.of_columns`)."""
     if method == "hcc+ repetitions":
-        seg = core.segment(X, fps, level="repetition", heading=heading)
+        seg = core.segment(X, fps, level="repetition", heading=heading, mirror=mirror)
         return seg.boundaries, seg
     if method == "recurrence":
         seg = core.segment(X, fps)
@@ -572,6 +573,13 @@ def _take(name: str, feet: tuple[str, ...]) -> tuple[np.ndarray, float, dict[str
     return X[skip:], fps, {foot: positions[foot][skip:, 1] for foot in feet}
 
 
+def mirror_of(name: str) -> tuple[np.ndarray, np.ndarray] | None:
+    """The mirror of a bundled take's feature columns, left for right (:func:`core.mirror.of_columns`)."""
+    from mocapseg.dev import bvh
+
+    return core.mirror.of_columns(bvh.read(synthetic.ROOT / "tests" / "data" / f"{name}.bvh").columns())
+
+
 def gait(name: str) -> tuple[np.ndarray, float, np.ndarray]:
     """A walk's features, frame rate and gait-cycle starts (the left foot's contacts), from the BVH."""
     X, fps, height = _take(name, WALKS[name])
@@ -621,21 +629,35 @@ def _cycles_f1(found: np.ndarray, fps: float, runs: list[np.ndarray], period: fl
 ROOT = range(4)
 
 
+def _gait_takes() -> list[tuple[str, str, np.ndarray, float, list[np.ndarray]]]:
+    """The bundled walks and takes of jumps: name, what repeats, features, frame rate and runs of cycle starts."""
+    takes = [(name, "walk (left foot down)", *gait(name)) for name in WALKS]
+    takes = [(n, what, X, fps, [truth]) for n, what, X, fps, truth in takes]
+    return takes + [(name, "forward jumps (both feet down)", *jumps(name)) for name in JUMPS]
+
+
+def gait_scores() -> list[tuple[str, float]]:
+    """Per bundled walk and take of jumps: the shipped repetition level's phase-free F1 against its cycles."""
+    out = []
+    for name, _, X, fps, runs in _gait_takes():
+        period = float(np.median(np.concatenate([np.diff(r) for r in runs])))
+        found, _ = cuts(METHODS[0], X, fps, heading=ROOT, mirror=mirror_of(name))
+        out.append((name, _cycles_f1(found, fps, runs, period)))
+    return out
+
+
 def gait_table() -> str:
     """Per walk and per take of jumps: the cycles the feet give, the repetitions found, and every method's
     phase-free F1 against the cycle starts (inside each run of cycles), at a quarter of the median cycle
     (0.1-1/3 s)."""
     head = ["take", "what repeats", "cycles (feet)", "repetitions found", *[f"{m} F1" for m in METHODS]]
     rows = ["| " + " | ".join(head) + " |", "|---|---|---:|---:|" + "---:|" * len(METHODS)]
-    takes = [(name, "walk (left foot down)", *gait(name)) for name in WALKS]
-    takes = [(n, what, X, fps, [truth]) for n, what, X, fps, truth in takes]
-    takes += [(name, "forward jumps (both feet down)", *jumps(name)) for name in JUMPS]
-    for name, what, X, fps, runs in takes:
+    for name, what, X, fps, runs in _gait_takes():
         period = float(np.median(np.concatenate([np.diff(r) for r in runs])))
         cells = []
         found_reps = 0
         for method in METHODS:
-            found, seg = cuts(method, X, fps, heading=ROOT)
+            found, seg = cuts(method, X, fps, heading=ROOT, mirror=mirror_of(name))
             cells.append(f"{_cycles_f1(found, fps, runs, period):.3f}")
             if method == METHODS[0]:
                 found_reps = int((seg.repetitions > 0).sum())

@@ -29,6 +29,7 @@ import labels
 import numpy as np
 import pauses
 import periodic
+import periods
 import recurrence
 import repetitions
 import ruptures
@@ -330,6 +331,10 @@ def main() -> None:
     repeated = repetitions.synthetic_table()
     built_apart = periodic.table()
     candidate = recurrence.table()
+    period_bouts = periods.bouts_table()
+    period_places = periods.pick_and_place_table()
+    period_cover = periods.coverage_table()
+    period_return = periods.return_table()
     walks = repetitions.gait_table()
     task = repetitions.task_table()
     kinds_text = repetitions.kinds_table()
@@ -483,8 +488,31 @@ share of the exercise takes' frames inside bouts, and the bundled walks and jump
 
 It leads on most of the generators' rows, the varying reaches above all, and trails on the exercise takes,
 on strokes and on 12_01's phase: a rule that gains on one data set and loses on another is not shipped.
-Most of the exercise bouts hold about two cycles of the pose (a twist or a toe touch alternates sides,
-each side the mirror of the other), which no reading of the pose's recurrence counts as repetitions.
+
+**Repetitions read from an activity's own period** (`core/periods.py`, `bench/periods.py`; shipped): an
+activity the bouts of kinds leave mostly uncovered is compared with itself at every lag, and with its
+left-right mirror (`core/mirror.py`, from the bones' names); where it comes back within
+`core.periods.RETURN` of the unrelated distance and holds two periods, its repetitions are cut about a
+period apart, each where the period after it is most like the one after the last start (at a primitive
+boundary when one lies near).
+Most exercise bouts hold two cycles of the pose or fewer: a twist, a toe touch or a knee raise alternates
+sides, and each side is the mirror of the last. Per labelled bout (in sample: these chose `RETURN`), how far
+its poses lie from their own mirrors and how near it comes back:
+
+{period_bouts}
+
+Out of sample, the pick-and-place activities (one task a recording; subject 2 does it in two like halves,
+on the table and then on the shelf):
+
+{period_places}
+
+The share of the exercise takes' frames inside bouts, per exercise, with the mirror and without:
+
+{period_cover}
+
+`RETURN`, in sample on the exercises, out of sample on pick-and-place and the bundled walks and jumps:
+
+{period_return}
 
 **Gait cycles of real walks, and real jumps** (the walks and the forward jumps in `tests/data`): the truth
 is where the left foot comes down, and for the jumps where both feet come down within

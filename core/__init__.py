@@ -18,6 +18,8 @@ Hierarchical Clustering with Cosine Distance":
 - :mod:`.kinds`     which primitives look alike; :func:`group` does it across takes
 - :mod:`.repetitions` where each repetition of a repeated pattern of kinds starts, and which are loops
 - :mod:`.activities` where one activity (a bout of one movement) gives way to another, and which are alike
+- :mod:`.periods`   whether an activity comes back to itself, its period, and where each repetition starts
+- :mod:`.mirror`    the left-right mirror of a pose, from the bones' names
 
 The default method is HCC+ (``method="hcc+"``); ``method="hcc"`` is the
 paper, exact.  What each of HCC+'s cues contributes, measured by switching
@@ -50,7 +52,22 @@ on one person (bench/tune_hccplus.py) HCC+ scores 0.679 on subject 1 and
 0.734 on subject 2; it is first in every synthetic regime.
 """
 
-from . import activities, baselines, cosine, cycles, features, hcc, hccplus, kinds, lowpass, pca, repetitions, tempo
+from . import (
+    activities,
+    baselines,
+    cosine,
+    cycles,
+    features,
+    hcc,
+    hccplus,
+    kinds,
+    lowpass,
+    mirror,
+    pca,
+    periods,
+    repetitions,
+    tempo,
+)
 from .grouping import group
 from .pipeline import Segmentation, segment
 from .settings import METHODS, Settings
@@ -69,7 +86,9 @@ __all__ = [
     "hccplus",
     "kinds",
     "lowpass",
+    "mirror",
     "pca",
+    "periods",
     "repetitions",
     "segment",
     "tempo",

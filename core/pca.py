@@ -32,6 +32,8 @@ class Reduction:
     detail: np.ndarray | None = None
     #: the detail's components (components x dims): the detail is the centred rows times its transpose
     detail_axes: np.ndarray | None = None
+    #: ``Z``'s components (components x dims): ``Z`` is the centred rows times its transpose
+    axes: np.ndarray | None = None
 
 
 def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None) -> Reduction:
@@ -52,7 +54,7 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
     total = power.sum()
     if total <= 1e-300:
         flat, none = np.zeros((X.shape[0], 1)), np.zeros((1, X.shape[1]))
-        return Reduction(flat, 1, 1.0, flat, none)
+        return Reduction(flat, 1, 1.0, flat, none, none)
     k, _ = kept(power, variance)
     chosen = list(range(k))
     if fast is not None:
@@ -75,7 +77,7 @@ def reduce(X: np.ndarray, variance: float = 0.8, fast: np.ndarray | None = None)
     detail = (Vt[detailed] @ centred.T).T
     Z = np.ascontiguousarray(detail[:, [detailed.index(j) for j in chosen]])  # rows contiguous for HCC
     share = float(power[chosen].sum() / total)
-    return Reduction(Z, len(chosen), share, detail, Vt[detailed])
+    return Reduction(Z, len(chosen), share, detail, Vt[detailed], Vt[chosen])
 
 
 def kept(power: np.ndarray, variance: float) -> tuple[int, float]:

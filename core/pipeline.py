@@ -13,6 +13,7 @@ from typing import Any
 import numpy as np
 
 from . import activities, baselines, hcc, hccplus, kinds, repetitions, tempo
+from . import mirror as _mirror
 from .checks import as_trajectory, check_fps
 from .cosine import adjacent
 from .pca import reduce
@@ -76,6 +77,9 @@ class Segmentation:
     #: (``segment(..., heading=...)``: a root bone's rotation), where a take's kinds are read, so the same
     #: movement facing another way is one kind; None: the trajectory
     kinds_space: np.ndarray | None = field(default=None, repr=False)
+    #: the same rows mirrored left for right (``segment(..., mirror=...)``), in the same components: where a
+    #: movement's other side is found, as a twist to the right is the mirror of one to the left; None: no mirror
+    mirrored_space: np.ndarray | None = field(default=None, repr=False)
     #: the take's activities (:mod:`core.activities`), found once from the filtered rows: the activity level's
     #: cuts, whatever the granularity
     activities: activities.Activities | None = field(default=None, repr=False)
@@ -136,7 +140,7 @@ class Segmentation:
         else:
             rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
             cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped, self.fps,
-                             self.kinds_space)
+                             self.kinds_space, self.mirrored_space, self.activities)
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
@@ -241,18 +245,24 @@ def shortest_first(rows: np.ndarray, strengths: np.ndarray, frames: int, min_fra
 
 def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarray,
                grouped: tuple[np.ndarray, np.ndarray, tuple] | None = None,
-               fps: float = 60.0, space: np.ndarray | None = None) -> dict[str, Any]:  # fmt: skip
+               fps: float = 60.0, space: np.ndarray | None = None,
+               mirrored: np.ndarray | None = None,
+               found_activities: activities.Activities | None = None) -> dict[str, Any]:  # fmt: skip
     """The boundaries, strengths, kinds (and their patterns), bouts, repetition numbers and loops of a take at
     ``level``, from its primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those
-    primitives, with patterns numbered across takes); kinds read in ``space`` (default ``Z``)."""
+    primitives, with patterns numbered across takes); kinds read in ``space`` (default ``Z``), and, where the
+    take has sides, its ``mirrored`` rows in the same components."""
     prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
     space = Z if space is None else space
     paths = kinds.paths(space, prims)
     same = grouped is not None and np.array_equal(grouped[0], rows)
     kind = grouped[1] if same else kinds.cluster(paths)
-    found = repetitions.level(Z, prims, kind, strengths, paths, fps, space=space)
-    if level == "primitive":
-        spread = {k: np.repeat(v, found.count) for k, v in
+    edges = [] if found_activities is None else [0, *found_activities.boundaries.tolist(), len(Z) - 1]
+    found = repetitions.level(Z, prims, kind, strengths, paths, fps, space=space,
+                              stretches=list(itertools.pairwise(edges)), mirrored=mirrored)
+    if level == "primitive":  # each primitive in the segment of this level it starts in
+        at = np.searchsorted(found.boundaries, [a for a, _ in prims], side="right")
+        spread = {k: v[at] for k, v in
                   (("bouts", found.bouts), ("repetitions", found.numbers), ("loops", found.loops))}  # fmt: skip
         return {"boundaries": rows, "strengths": strengths, "kinds": kind, "patterns": (), **spread}
     held = [tuple(kind[f : f + c].tolist()) for f, c in zip(found.first.tolist(), found.count.tolist(), strict=True)]
@@ -268,13 +278,23 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
     pattern = np.array([patterns.setdefault(h, len(patterns)) for h in held], dtype=np.int64)
     return {
         "boundaries": found.boundaries,
-        "strengths": strengths[np.searchsorted(rows, found.boundaries)],
+        "strengths": _strengths(Z, rows, strengths, found.boundaries),
         "kinds": pattern,
         "patterns": tuple(patterns),
         "bouts": found.bouts,
         "repetitions": found.numbers,
         "loops": found.loops,
     }
+
+
+def _strengths(Z: np.ndarray, rows: np.ndarray, strengths: np.ndarray, boundaries: np.ndarray) -> np.ndarray:
+    """The strengths of a level's ``boundaries``: a primitive boundary's own (``rows``, ``strengths``), and
+    for one a period placed between primitive boundaries the angle the way turns there (:func:`turns`)."""
+    at = np.searchsorted(rows, boundaries)
+    own = (at < len(rows)) & (rows[np.minimum(at, len(rows) - 1)] == boundaries)
+    if own.all():
+        return strengths[at]
+    return np.where(own, strengths[np.minimum(at, len(rows) - 1)], turns(Z, boundaries))
 
 
 def _activities(found: activities.Activities | None, grouped: np.ndarray | None = None) -> dict[str, Any]:
@@ -295,7 +315,8 @@ def _activities(found: activities.Activities | None, grouped: np.ndarray | None 
 
 
 def segment(features: np.ndarray, fps: float, settings: Settings | None = None, *,
-            heading: Sequence[int] | None = None, **overrides: Any) -> Segmentation:  # fmt: skip
+            heading: Sequence[int] | None = None, mirror: tuple[np.ndarray, np.ndarray] | None = None,
+            **overrides: Any) -> Segmentation:  # fmt: skip
     """Segment a take given as feature rows (frames x dims) sampled at ``fps``.
 
     ``settings`` (default :class:`Settings`) with any field replaced by a
@@ -303,7 +324,10 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     the columns that turn with the body's heading (a root bone's rotation, as
     the add-on reads it): the cuts read them, and the kinds are read without
     them (:attr:`Segmentation.kinds_space`), so a movement is one kind
-    whichever way the body faces.
+    whichever way the body faces.  ``mirror``: each column's mirror left for
+    right and its sign (:func:`core.mirror.of_columns`): a bout whose
+    repetitions alternate sides (a twist left, then right) is found where one
+    side's movement is the mirror of the next.
     """
     start = time.perf_counter()
     settings = (settings or Settings()).replace(**overrides)
@@ -328,13 +352,15 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     columns = (moving if moving.size else np.array([0])) if kept is None else moving[kept]
     basis = np.zeros((faced.detail.shape[1], X.shape[1]))
     basis[:, columns] = faced.detail_axes
+    mirrored = None if mirror is None else _mirrored(X, filtered, moving, kept, mirror, faced)
     t2 = time.perf_counter()
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
     found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail)
     t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
-           _structure(reduction.Z, settings.level, rows, strengths, fps=fps, space=space))  # fmt: skip
+           _structure(reduction.Z, settings.level, rows, strengths, fps=fps, space=space, mirrored=mirrored,
+                      found_activities=found))  # fmt: skip
     t5 = time.perf_counter()
     return Segmentation(
         **cut,
@@ -353,6 +379,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
         centre=centre,
         activities=found,
         kinds_space=space,
+        mirrored_space=mirrored,
     )
 
 
@@ -363,3 +390,21 @@ def _without(moving: np.ndarray, heading: Sequence[int] | None) -> np.ndarray | 
         return None
     keep = ~np.isin(moving, list(heading))
     return keep if keep.any() and not keep.all() else None
+
+
+def _mirrored(X: np.ndarray, filtered: np.ndarray, moving: np.ndarray, kept: np.ndarray | None,
+              mirror: tuple[np.ndarray, np.ndarray], faced: Any) -> np.ndarray | None:  # fmt: skip
+    """The filtered rows mirrored left for right, on the components kinds are read in (``faced``, over the
+    ``kept`` of the ``moving`` columns), about the unmirrored rows' mean: where the other side's movement lies."""
+    source, sign = (np.asarray(a) for a in mirror)
+    if source.shape != (X.shape[1],) or sign.shape != (X.shape[1],):
+        raise ValueError(f"a mirror of {source.size} columns for features of {X.shape[1]}")
+    if not moving.size or faced.axes is None:
+        return None
+    full = np.repeat(X[:1].astype(float), len(X), axis=0)
+    full[:, moving] = filtered
+    flipped = _mirror.apply(full, (source, sign))[:, moving]
+    own = filtered
+    if kept is not None:
+        flipped, own = flipped[:, kept], own[:, kept]
+    return (flipped - own.mean(axis=0)) @ faced.axes.T

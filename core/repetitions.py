@@ -48,6 +48,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import hccplus, periods
 from . import kinds as _kinds
 from .baselines import speed
 
@@ -369,10 +370,15 @@ def _seam(before: list[tuple[int, int]], after: list[tuple[int, int]], edges: np
 
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
           paths: np.ndarray | None = None, fps: float = 60.0, loop_s: float | None = None,
-          space: np.ndarray | None = None) -> Level:  # fmt: skip
+          space: np.ndarray | None = None, stretches: Sequence[tuple[int, int]] = (),
+          mirrored: np.ndarray | None = None) -> Level:  # fmt: skip
     """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
     strengths of the boundaries between them (``paths``: the primitives' :func:`core.kinds.paths` in
-    ``space``, the rows kinds are read in, default ``Z``, when the caller has them)."""
+    ``space``, the rows kinds are read in, default ``Z``, when the caller has them).
+
+    ``stretches``: the take's activities (rows); one that the bouts of kinds leave mostly uncovered is a bout
+    when it comes back to itself (:func:`core.periods.period`, its ``mirrored`` rows too), its repetitions cut
+    a period apart (:func:`_periodic`)."""
     s = speed(Z)
     m = len(segments)
     rows = np.array([a for a, _ in segments] + ([segments[-1][1]] if m else []), dtype=np.int64)
@@ -381,28 +387,93 @@ def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray,
     rests = edges >= REST_STRENGTH
     space = Z if space is None else space
     P = _kinds.paths(space, segments) if paths is None else paths
-    found = joined(bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]), space, rows, edges) if m else []
-    owner = np.full(m, -1)
-    number = np.zeros(m, dtype=np.int64)
-    heads = np.zeros(m + 1, dtype=bool)  # heads[j]: a segment of this level starts at primitive j
-    heads[0] = True
-    for b, reps in enumerate(found):
+    found = bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]) if m else []
+    found = joined(found, space, rows, edges) if m else []
+    if m and len(stretches):
+        return _cut(Z, rows, rests, _periodic(found, space, mirrored, rows, edges, stretches, fps), fps, loop_s)
+    return _cut(Z, rows, rests, [[(int(rows[a]), int(rows[b])) for a, b in reps] for reps in found], fps, loop_s)
+
+
+def _cut(Z: np.ndarray, rows: np.ndarray, rests: np.ndarray, found: list[list[tuple[int, int]]], fps: float,
+         loop_s: float | None) -> Level:  # fmt: skip
+    """The level's segments from the bouts ``found`` (repetitions as row ranges [a, b)): every repetition,
+    and outside the bouts the movements between the rests (primitive boundaries ``rows`` where ``rests``)."""
+    m = len(rows) - 1
+    if m <= 0:
+        return Level(np.empty(0, dtype=np.int64), np.full(1, -1), np.zeros(1, dtype=np.int64), np.zeros(1, dtype=bool),
+                     np.zeros(1, dtype=np.int64), np.ones(1, dtype=np.int64))  # fmt: skip
+    inside = np.zeros(int(rows[-1]) + 1, dtype=np.int64)  # per row: 1 + the bout it lies in, 0: none
+    starts: dict[int, tuple[int, int]] = {}  # a repetition's first row -> its bout and number
+    heads = {int(rows[0])}
+    for bout, reps in enumerate(found):
         for k, (lo, hi) in enumerate(reps):
-            owner[lo:hi] = b
-            number[lo] = k + 1
-            heads[lo] = heads[hi] = True
-    for j in range(1, m):
-        if owner[j] < 0 and owner[j - 1] < 0 and rests[j]:
-            heads[j] = True
-    first = np.flatnonzero(heads[:m])
-    count = np.diff([*first.tolist(), m])
-    bout = owner[first]
-    numbers = number[first]
-    loops = np.zeros(len(first), dtype=bool)
-    for j, (f, c) in enumerate(zip(first.tolist(), count.tolist(), strict=True)):
-        if numbers[j]:
-            loops[j] = is_loop(Z[rows[f] : rows[f + c] + 1], fps, loop_s)
-    return Level(rows[first[1:]], bout, numbers, loops, first, count)
+            inside[lo:hi] = bout + 1
+            starts[lo] = (bout, k + 1)
+            heads |= {lo, hi}
+    free = [not inside[rows[j] : rows[j + 1]].any() for j in range(m)]
+    heads |= {int(rows[j]) for j in range(1, m) if rests[j] and free[j] and free[j - 1]}
+    at = np.array(sorted(h for h in heads if h < rows[-1]), dtype=np.int64)
+    ends = np.append(at[1:], rows[-1])
+    bout = np.array([starts.get(int(a), (-1, 0))[0] for a in at], dtype=np.int64)
+    numbers = np.array([starts.get(int(a), (-1, 0))[1] for a in at], dtype=np.int64)
+    # the primitives each segment overlaps: the one it starts in and every one starting before it ends
+    first = np.searchsorted(rows[:m], at, side="right") - 1
+    count = np.searchsorted(rows[:m], ends, side="left") - first
+    loops = np.array([bool(n) and is_loop(Z[a : b + 1], fps, loop_s) for a, b, n in
+                      zip(at.tolist(), ends.tolist(), numbers.tolist(), strict=True)], dtype=bool)  # fmt: skip
+    return Level(at[1:], bout, numbers, loops, first, count)
+
+
+#: an activity is read for its period when the bouts of kinds cover less than this share of it
+UNCOVERED = 0.5
+
+
+Bouts = list[list[tuple[int, int]]]
+
+
+def _periodic(found: Bouts, Y: np.ndarray, mirrored: np.ndarray | None, rows: np.ndarray, edges: np.ndarray,
+              stretches: Sequence[tuple[int, int]], fps: float) -> Bouts:  # fmt: skip
+    """``found`` (bouts of primitive ranges) as bouts of row ranges, with a bout in each of ``stretches``
+    (rows) that they cover less than :data:`UNCOVERED` of and that comes back to itself: its repetitions start
+    a period apart (:func:`core.periods.starts`), in the longest part of it no other bout reaches; the bouts
+    of kinds lying wholly inside it give way.  A stretch moving slower on average than HCC+'s rests
+    (:data:`core.hccplus.REST` of the take's moving speed) holds still: its noise is no period."""
+    out = [[(int(rows[a]), int(rows[b])) for a, b in reps] for reps in found]
+    s = speed(Y)
+    resting = hccplus.REST * float(np.percentile(s, hccplus.MOVING_PERCENTILE)) if len(s) else 0.0
+    for a, b in stretches:
+        inside = np.zeros(b - a, dtype=bool)
+        for reps in out:
+            inside[max(reps[0][0] - a, 0) : max(min(reps[-1][1], b) - a, 0)] = True
+        if inside.mean() >= UNCOVERED:
+            continue
+        kept = [reps for reps in out if not (reps[0][0] >= a and reps[-1][1] <= b)]
+        lo, hi = _free(kept, a, b)
+        if hi - lo <= 2 or float(s[lo:hi].mean()) < resting:
+            continue
+        period = periods.period(Y[lo:hi], fps, None if mirrored is None else mirrored[lo:hi])
+        if period is None:
+            continue
+        at = np.flatnonzero((rows >= lo) & (rows <= hi))
+        flip = None if mirrored is None else mirrored[lo : hi + 1]
+        heads = periods.starts(Y[lo : hi + 1], flip, period, rows[at] - lo, edges[at], fps)
+        if len(heads) < MIN_REPEATS + 1:
+            continue
+        out = sorted([*kept, [(lo + i, lo + j) for i, j in itertools.pairwise(heads)]])
+    return out
+
+
+def _free(bouts_: list[list[tuple[int, int]]], a: int, b: int) -> tuple[int, int]:
+    """The longest part of rows [a, b) that none of ``bouts_`` (row ranges) reaches."""
+    taken = sorted((r[0][0], r[-1][1]) for r in bouts_)
+    best, at = (a, a), a
+    for lo, hi in [*taken, (b, b)]:
+        if min(lo, b) - at > best[1] - best[0]:
+            best = (at, min(lo, b))
+        at = max(at, hi)
+        if at >= b:
+            break
+    return best
 
 
 def is_loop(Y: np.ndarray, fps: float = 60.0, loop_s: float | None = None) -> bool:

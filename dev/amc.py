@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..core import features
+from ..core import features, mirror
 
 DATA = Path(__file__).resolve().parent.parent / "bench" / "data" / "cmu_exercises"
 #: the labels' names, 1-based as in the files (SOURCES.md)
@@ -46,6 +46,16 @@ class Take:
                     xyz[:, "xyz".index(name[1])] = np.radians(self.angles[bone][:, i])
             bones.append((xyz, "XYZ"))
         return features.stack(bones, representation)
+
+
+    def columns(self) -> list[tuple[str, str]]:
+        """Each feature column's bone and channel, as :meth:`features` lays them out (quaternions)."""
+        return [(bone, c) for bone in self.channels for c in "wxyz"]
+
+    def mirror(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """The feature columns' mirror left for right (:func:`core.mirror.of_columns`): CMU's ASF names a
+        bone's sides ``l...`` and ``r...``."""
+        return mirror.of_columns(self.columns())
 
 
 def channels(path: Path = DATA / "channels.txt") -> dict[str, tuple[str, ...]]:

@@ -35,6 +35,10 @@ class Take:
         cols = dict(zip(joint.order[::-1], joint.rotation_channels))
         return np.radians(self.motion[:, [cols[a] for a in axes]])
 
+    def columns(self) -> list[tuple[str, str]]:
+        """Each quaternion feature column's joint and channel, as :func:`core.features.stack` lays them out."""
+        return [(j.name, c) for j in self.joints if j.rotation_channels for c in "wxyz"]
+
     def bones(self) -> list[tuple[np.ndarray, str]]:
         """``(angles, order)`` per joint with rotations, the input of :func:`core.features.stack`."""
         return [(self.rotations(j), j.order) for j in self.joints if j.rotation_channels]

@@ -101,7 +101,7 @@ def segment_steps(
 def _segment_take(take: pose_features.Take, rate: float, settings: core.Settings, read_s: float) -> core.Segmentation:
     """The segmentation of features read from an armature, in its frames, with the reading's time."""
     try:
-        seg = core.segment(take.features, rate, settings, heading=take.heading)
+        seg = core.segment(take.features, rate, settings, heading=take.heading, mirror=take.mirror)
     except ValueError as exc:
         raise ActionError(str(exc)) from None
     timings = {"read": read_s, **seg.timings, "total": seg.timings["total"] + read_s}

@@ -11,6 +11,7 @@ import bpy
 import numpy as np
 
 from ..core import features as core_features
+from ..core import mirror as core_mirror
 from .action_io import ActionError, Keys, assigned_fcurves, key_coordinates, keys_are_samples, sample
 from .steps import drain
 
@@ -43,6 +44,12 @@ class Take:
         the kinds are read without (``core.segment(..., heading=...)``)."""
         return [i for i, (bone, channel) in enumerate(self.columns)
                 if bone in self.roots and not channel.startswith("location")]  # fmt: skip
+
+    @property
+    def mirror(self) -> tuple[np.ndarray, np.ndarray] | None:
+        """Each column's mirror left for right, from the bones' names (``core.segment(..., mirror=...)``): where
+        a bout's repetitions alternate sides, one side is the mirror of the other."""
+        return core_mirror.of_columns(self.columns)
 
 
 def _unescape(name: str) -> str:

@@ -20,7 +20,8 @@ after it is most like the one after the repetition's start (its mirror, side
 by side), so the period may drift within the bout, and at the primitive
 boundary within :data:`SNAP` of there when one lies so near.  The bout ends
 where the motion a period on is as unlike as unrelated poses, or at the
-stretch's ends.
+stretch's ends, where a remainder shorter than a repetition joins the one
+beside it: the lead-in to an exercise is part of its bout.
 """
 
 from __future__ import annotations
@@ -110,7 +111,7 @@ def starts(Y: np.ndarray, mirrored: np.ndarray | None, found: Period, rows: np.n
     next a period on (:data:`DRIFT`), where the period of motion after it is most like the one after the
     repetition's start (its mirror, when ``found.mirrored``), moved to a primitive boundary within
     :data:`SNAP` of it, to the stretch's ends; what is left at either end is one more repetition when it
-    lasts about a period."""
+    lasts about a period, and part of the repetition beside it when shorter (the bout spans its activity)."""
     if len(Y) < 2:
         return []
     step = max(1, round(fps / RATE_HZ))
@@ -152,9 +153,14 @@ def starts(Y: np.ndarray, mirrored: np.ndarray | None, found: Period, rows: np.n
         at.append(nxt)
     while (before := next_to(at[0], -1)) is not None and before < at[0]:
         at.insert(0, before)
-    # what is left at either end is a repetition running to the stretch's end when it lasts about a period
+    # what is left at either end is a repetition running to the stretch's end when it lasts about a period, and
+    # part of the repetition beside it when shorter
     if DRIFT[0] * period <= last - at[-1] <= DRIFT[1] * period:
         at.append(snap(last))
+    elif 0 < last - at[-1] < DRIFT[0] * period and len(at) > 2:
+        at[-1] = snap(last)
     if DRIFT[0] * period <= at[0] <= DRIFT[1] * period:
         at.insert(0, snap(0))
+    elif 0 < at[0] < DRIFT[0] * period and len(at) > 2:
+        at[0] = snap(0)
     return at

@@ -34,29 +34,27 @@ def _itself(Y: np.ndarray, M: np.ndarray, fps: float) -> float:
 
 def _exercise_bouts() -> list[tuple[str, str, float, float, periods.Period | None, periods.Period | None]]:
     """Per labelled bout: its take, exercise, seconds, distance from its mirror, and its period with the mirror
-    and without (read with every threshold open, so the table shows how near each comes back)."""
+    and without (:func:`core.periods.nearest_return`: how near each comes back, however far)."""
     out = []
-    with repetitions.constants(periods, RETURN=np.inf):
-        for take in amc.load():
-            seg = core.segment(take.features(), take.fps, heading=repetitions.ROOT, mirror=take.mirror())
-            Y, M = seg.kinds_space, seg.mirrored_space
-            cuts = [0, *(np.flatnonzero(np.diff(take.labels)) + 1).tolist(), len(take.labels)]
-            for a, b in itertools.pairwise(cuts):
-                out.append((take.name, amc.EXERCISES[take.labels[a]], (b - a) / take.fps,
-                            _itself(Y[a:b], M[a:b], take.fps), periods.period(Y[a:b], take.fps, M[a:b]),
-                            periods.period(Y[a:b], take.fps)))  # fmt: skip
+    for take in amc.load():
+        seg = core.segment(take.features(), take.fps, heading=repetitions.ROOT, mirror=take.mirror())
+        Y, M = seg.kinds_space, seg.mirrored_space
+        cuts = [0, *(np.flatnonzero(np.diff(take.labels)) + 1).tolist(), len(take.labels)]
+        for a, b in itertools.pairwise(cuts):
+            out.append((take.name, amc.EXERCISES[take.labels[a]], (b - a) / take.fps,
+                        _itself(Y[a:b], M[a:b], take.fps), periods.nearest_return(Y[a:b], take.fps, M[a:b]),
+                        periods.nearest_return(Y[a:b], take.fps)))  # fmt: skip
     return out
 
 
 def _pick_and_place() -> list[tuple[str, float, periods.Period | None]]:
     """Per activity of each pick-and-place recording longer than a second: its recording, seconds and period."""
     out = []
-    with repetitions.constants(periods, RETURN=np.inf):
-        for rec in labels.load():
-            seg = core.segment(labels.rotation_features(rec.markers), labels.FPS)
-            for a, b in seg.at(level="activity").segments:
-                if b - a > labels.FPS:
-                    out.append((rec.name, (b - a) / labels.FPS, periods.period(seg.trajectory[a:b], labels.FPS)))
+    for rec in labels.load():
+        seg = core.segment(labels.rotation_features(rec.markers), labels.FPS)
+        for a, b in seg.at(level="activity").segments:
+            if b - a > labels.FPS:
+                out.append((rec.name, (b - a) / labels.FPS, periods.nearest_return(seg.trajectory[a:b], labels.FPS)))
     return out
 
 

@@ -30,21 +30,28 @@ from dataclasses import dataclass
 
 import numpy as np
 
-#: the rate poses are compared at (Hz): a repetition of 0.4 s or more is read at four or more moments
+#: the rate poses are compared at (Hz): a stroke of 0.1 s is read at three moments.  At 10 Hz the generator's fastest
+#: strokes (0.15-0.3 s) were read at a multiple of their period (its fast regime 0.903 phase-free, 0.920 at 30 Hz);
+#: the exercises' share of frames in bouts is the same at both (bench/repetitions.py, bench/periods.py)
 RATE_HZ = 30.0
 #: a stretch is a bout when it comes back within this share of the unrelated distance (1); and a movement has sides
 #: when its poses lie further than this from their own mirrors (its mirror would not count as a return of it).
 #: On ``cmu_exercises`` every labelled bout comes back within 0.78 but a jog at 0.85 and 1.8 s of a twist at 1.25;
-#: the share of their frames inside bouts is at its most from 0.8 (0.847, the same to 1.0), where the out-of-sample
-#: pick-and-place recordings, one task each, have 0.24 of theirs inside bouts (0.28 at 0.85, 0.33 at 1.0).  The
+#: the share of their frames inside bouts is at its most from 0.8 (0.921, the same to 1.0; 0.850 at 0.7), where the
+#: out-of-sample pick-and-place recordings, one task each, have 0.247 of theirs inside bouts (0.29 at 0.85 and 0.9,
+#: 0.33 at 1.0) and the bundled walks and jumps score the same from 0.6 to 0.9.  The
 #: twists, toe touches and knee raises lie 0.99-1.61 from their mirrors, the jumping jacks, squats, arm circles and
 #: jogs 0.12-0.62 (bench/periods.py)
 RETURN = 0.8
-#: the longest period read (seconds)
+#: the longest period read (seconds): two of them already fill most of the longest activity (30 s)
 MAX_PERIOD_S = 12.0
-#: a repetition lasts between these shares of the bout's period
+#: a repetition lasts between these shares of the bout's period.  0.5-1.5 raised the exercises' frames in bouts
+#: (0.872 against 0.847, before a bout spanned its activity) and lowered the generator's fast, loops and swaying
+#: regimes by 0.002-0.004; 0.7-1.3 lowered the exercises to 0.786
 DRIFT = (0.6, 1.4)
-#: a repetition starts at a primitive boundary within this share of a period of where its way comes nearest
+#: a repetition starts at a primitive boundary within this share of a period of where its way comes nearest: 0 (never)
+#: gave the exercises 0.852 against 0.847 (before a bout spanned its activity), the other generator's uneven sizes
+#: 0.970 against 0.982 phase-free and its fast variant 0.957 against 0.954; 0.25 lowered the exercises to 0.824
 SNAP = 0.15
 
 
@@ -60,13 +67,23 @@ class Period:
 
 def _unlike(A: np.ndarray, B: np.ndarray, most: int) -> np.ndarray:
     """``unlike`` at lags 1..``most`` (samples; 0: at lag 0 alone): poses ``A`` against ``B`` (``A`` or its
-    mirror) a lag later."""
-    centred = A - A.mean(axis=0)
-    base = np.sqrt(2 * np.mean(np.sum(centred**2, axis=1)))
+    mirror) a lag later.  Every lag at once: the mean square distance over the rows a lag apart is their
+    squares' sums less twice their cross-correlation (one FFT each), not a pass over the rows per lag."""
+    mean = A.mean(axis=0)
+    A, B = A - mean, B - mean  # distances do not move; the sums of squares stay small
+    base = np.sqrt(2 * np.mean(np.sum(A**2, axis=1)))
     if base <= 0:
-        return np.ones(most)
-    lags = range(1, most + 1) if most else [0]
-    return np.array([np.sqrt(np.mean(np.sum((B[lag:] - A[: len(A) - lag]) ** 2, axis=1))) for lag in lags]) / base
+        return np.ones(max(most, 1))
+    if most == 0:
+        return np.array([np.sqrt(np.mean(np.sum((B - A) ** 2, axis=1))) / base])
+    n = len(A)
+    size = 1 << int(2 * n - 1).bit_length()
+    cross = np.fft.irfft((np.fft.rfft(B, size, axis=0) * np.fft.rfft(A, size, axis=0).conj()).sum(axis=1), size)
+    lags = np.arange(1, most + 1)
+    a2, b2 = np.cumsum(np.sum(A**2, axis=1)), np.cumsum(np.sum(B**2, axis=1))
+    pairs = n - lags  # rows A[i] and B[i + lag] for i < n - lag
+    square = a2[pairs - 1] + (b2[-1] - b2[lags - 1]) - 2 * cross[lags]
+    return np.sqrt(np.maximum(square, 0.0) / pairs) / base
 
 
 def _past_first_peak(d: np.ndarray) -> int:
@@ -75,9 +92,9 @@ def _past_first_peak(d: np.ndarray) -> int:
     return int(rising[0]) + 1 if rising.size else len(d)
 
 
-def period(Y: np.ndarray, fps: float, mirrored: np.ndarray | None = None) -> Period | None:
-    """The period of the stretch ``Y`` (rows at ``fps``; ``mirrored``: the same rows mirrored), or None when
-    it does not come back within :data:`RETURN` or holds fewer than two periods."""
+def nearest_return(Y: np.ndarray, fps: float, mirrored: np.ndarray | None = None) -> Period | None:
+    """How near the stretch ``Y`` (rows at ``fps``; ``mirrored``: the same rows mirrored) comes back, and at
+    what lag, however far that is (None: too short to go away and come back)."""
     step = max(1, round(fps / RATE_HZ))
     A = Y[::step]
     most = min(len(A) // 2, round(MAX_PERIOD_S * fps / step))
@@ -96,12 +113,16 @@ def period(Y: np.ndarray, fps: float, mirrored: np.ndarray | None = None) -> Per
         side = int(np.argmin(other[first:])) + first if first < most else 0
         if itself > RETURN and first < most and (best is None or other[side] < best[0]):
             best = (float(other[side]), side, True)
-    if best is None or best[0] > RETURN:
+    return None if best is None else Period(float((best[1] + 1) * step), best[0], best[2])
+
+
+def period(Y: np.ndarray, fps: float, mirrored: np.ndarray | None = None) -> Period | None:
+    """The period of the stretch ``Y`` (rows at ``fps``; ``mirrored``: the same rows mirrored), or None when
+    it does not come back within :data:`RETURN` or holds fewer than two periods."""
+    found = nearest_return(Y, fps, mirrored)
+    if found is None or found.unlike > RETURN or 2 * found.rows > len(Y):
         return None
-    lag = (best[1] + 1) * step
-    if 2 * lag > len(Y):
-        return None
-    return Period(float(lag), best[0], best[2])
+    return found
 
 
 def starts(Y: np.ndarray, mirrored: np.ndarray | None, found: Period, rows: np.ndarray, strengths: np.ndarray,
@@ -139,11 +160,14 @@ def starts(Y: np.ndarray, mirrored: np.ndarray | None, found: Period, rows: np.n
         room = (last - t if sign > 0 else t) - (period // 2 if sign > 0 else 0)
         if room < lo:
             return None
-        lags = np.arange(lo, min(hi, room) + 1)
-        d = unlike(t, lags, sign)
+        top = min(hi, room)
+        coarse = np.arange(lo, top + 1, step)  # every moment, then every row about the nearest
+        d = unlike(t, coarse, sign)
         if d.min() > base:  # the period on is as unlike this one as unrelated poses: the bout has ended
             return None
-        return snap(t + sign * int(lags[np.argmin(d)]))
+        near = int(coarse[np.argmin(d)])
+        fine = np.arange(max(lo, near - step + 1), min(top, near + step - 1) + 1)
+        return snap(t + sign * int(fine[np.argmin(unlike(t, fine, sign))]))
 
     def snap(best: int) -> int:
         near = rows[np.abs(rows - best) <= SNAP * period]

@@ -1,4 +1,4 @@
-"""Repetitions: where a repeated pattern of kinds starts each time, and which repetitions are loops.
+"""Repetitions: where a repeated pattern of kinds, or an activity's own period, starts each time; which are loops.
 
 A bout is a run of primitives whose kinds repeat one pattern (a stroke down
 and back, a gait cycle's primitives) at least :data:`MIN_REPEATS` times in a
@@ -32,6 +32,15 @@ lower on every measure (bench/repetitions.py, ``phase_table``).  Outside
 bouts only the rests stay (primitive boundaries of strength 90 degrees or
 more), so the repetition level cuts a take into repetitions and the
 movements between them.
+
+An activity (:mod:`core.activities`) that the bouts of kinds cover less
+than :data:`UNCOVERED` of is read for its own period (:mod:`core.periods`:
+the stretch against itself at every lag, and against its left-right mirror
+where the take has sides), and where it comes back its repetitions are cut
+a period apart in the part no other bout reaches (:func:`_periodic`),
+starting between primitive boundaries where none lies near.  A twist to the
+left and the twist to the right after it are two such repetitions; their
+primitives' kinds never repeat.
 
 A repetition is a loop when its last pose comes back to its first within
 :data:`LOOP_S` seconds of its own mean motion: played as a cycle, it jumps
@@ -247,7 +256,7 @@ def _worth(run: list[tuple[int, int]], shares: list[float]) -> float:
     times the primitives a repetition typically holds (every rotation of a cycle is worth as much, and a kind
     that also recurs inside a repetition less)."""
     alike = shares[1] + sum(shares[1:])  # the first repetition counts as alike as the second
-    return alike * float(np.median([b - a for a, b in run]))
+    return alike * _median(sorted(b - a for a, b in run))
 
 
 def _finer(runs: list[tuple[float, list[tuple[int, int]]]],
@@ -424,7 +433,11 @@ def _cut(Z: np.ndarray, rows: np.ndarray, rests: np.ndarray, found: list[list[tu
     return Level(at[1:], bout, numbers, loops, first, count)
 
 
-#: an activity is read for its period when the bouts of kinds cover less than this share of it
+#: an activity is read for its period when the bouts of kinds cover less than this share of it.  Reading every
+#: activity for its period, whatever the kinds cover, raised the exercises' frames in bouts (0.921 -> 0.935) and
+#: lowered nearly every generator row (strokes 0.997 -> 0.990, loops 0.953 -> 0.913, the other generator's fast
+#: variant 0.954 -> 0.830 phase-free); 0.3 and 0.7 gave the exercises 0.784 and 0.850 (0.847 at 0.5, before a
+#: bout spanned its activity; bench/periods.py)
 UNCOVERED = 0.5
 
 

@@ -10,8 +10,9 @@ Writes bench/results.md, bench/f1.png and bench/time.png, and prints the tables.
 - Semi-synthetic takes with known boundaries (bench/synthetic.py), eleven
   regimes, evaluation seeds 0-4; every method's free parameter (and HCC+'s)
   was chosen on the separate tuning seeds 100-103.
-- How the two people mark a pause (bench/pauses.py), and repeated work
-  built another way (bench/periodic.py), never used to choose a constant.
+- How the two people mark a pause (bench/pauses.py), repeated work built
+  another way (bench/periodic.py) and nested repetitions (bench/nested.py),
+  never used to choose a constant.
 - Real CMU takes without labels: boundaries per second and stability (the
   same take at 120 fps and resampled to 60 fps, and with small noise added).
 - Speed: every method on the same 6250 CMU frames, and HCC from 10^3 to 10^6 rows.
@@ -26,6 +27,7 @@ from pathlib import Path
 
 import activities
 import labels
+import nested
 import numpy as np
 import pauses
 import periodic
@@ -330,6 +332,7 @@ def main() -> None:
     marking = pauses.tables()
     repeated = repetitions.synthetic_table()
     built_apart = periodic.table()
+    nesting = nested.table()
     candidate = recurrence.table()
     period_bouts = periods.bouts_table()
     period_places = periods.pick_and_place_table()
@@ -476,6 +479,13 @@ new poses. Scored as above; "at 1/3 s
 strict" is strict F1 at 1/3 s.
 
 {built_apart}
+
+**Repetitions inside repetitions** (`core/nesting.py`, `bench/nested.py`, seeds {seeds(nested.SEEDS)}; built after
+the rule, which has no constant of its own, so it chose nothing): slices of 4-12 saw strokes each, 3-12
+slices a bout, a reach from a rest pose before each slice's strokes and the return after them. People cut a
+slice; the default cuts the slices, a granularity finer than HCC+'s own ({nested.FINER:g}°) every stroke:
+
+{nesting}
 
 **A candidate engine read from the motion's recurrence** (`dev/recurrence.py`, `bench/recurrence.py`; not
 shipped): from every primitive boundary, each next repetition starts where the way the body goes comes

@@ -49,7 +49,7 @@ from collections.abc import Sequence
 
 import numpy as np
 from scipy.cluster import hierarchy
-from scipy.spatial.distance import pdist
+from scipy.spatial.distance import pdist, squareform
 
 from .pca import kept
 
@@ -245,6 +245,15 @@ def apart(P: np.ndarray, lag: int, size: np.ndarray | None = None) -> np.ndarray
         return np.empty(0)
     size = scales(P) if size is None else size
     return _distance(P[lag:], P[:-lag]) / np.maximum(size[lag:], size[:-lag])
+
+
+def from_medoid(P: np.ndarray) -> np.ndarray:
+    """:func:`cluster`'s dissimilarity of each path of ``P`` from their medoid (the path with the least summed
+    dissimilarity to the others): how far each repetition of a bout strays from the bout's movement."""
+    if len(P) < 2:
+        return np.zeros(len(P))
+    far = squareform(_dissimilarities(P, scales(P)))
+    return far[int(np.argmin(far.sum(axis=1)))]
 
 
 def _distance(A: np.ndarray, B: np.ndarray) -> np.ndarray:

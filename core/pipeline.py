@@ -17,7 +17,7 @@ from . import mirror as _mirror
 from .checks import as_trajectory, check_fps
 from .cosine import adjacent
 from .pca import reduce
-from .settings import Settings, angle
+from .settings import DEFAULT_MERGE_ANGLE, Settings, angle
 
 
 @dataclass(frozen=True)
@@ -140,7 +140,7 @@ class Segmentation:
         else:
             rows, strengths, _ = _cuts(self.trajectory, self.fps, settings, self.levels)
             cut = _structure(self.trajectory, settings.level, rows, strengths, self.grouped, self.fps,
-                             self.kinds_space, self.mirrored_space, self.activities)
+                             self.kinds_space, self.mirrored_space, self.activities, finer(settings))
         timings = {**self.timings, "granularity": time.perf_counter() - start}
         return dataclasses.replace(self, settings=settings, timings=timings, **cut)
 
@@ -247,11 +247,13 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
                grouped: tuple[np.ndarray, np.ndarray, tuple] | None = None,
                fps: float = 60.0, space: np.ndarray | None = None,
                mirrored: np.ndarray | None = None,
-               found_activities: activities.Activities | None = None) -> dict[str, Any]:  # fmt: skip
+               found_activities: activities.Activities | None = None,
+               finer: bool = False) -> dict[str, Any]:  # fmt: skip
     """The boundaries, strengths, kinds (and their patterns), bouts, repetition numbers and loops of a take at
     ``level``, from its primitive boundaries ``rows`` and their ``strengths`` (and kinds given for those
     primitives, with patterns numbered across takes); kinds read in ``space`` (default ``Z``), and, where the
-    take has sides, its ``mirrored`` rows in the same components."""
+    take has sides, its ``mirrored`` rows in the same components; bouts whose blocks repeat read a repetition at
+    a time when ``finer`` (:func:`finer`), else a block at a time."""
     prims = list(itertools.pairwise([0, *rows.tolist(), len(Z) - 1]))
     space = Z if space is None else space
     paths = kinds.paths(space, prims)
@@ -259,7 +261,7 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
     kind = grouped[1] if same else kinds.cluster(paths)
     edges = [] if found_activities is None else [0, *found_activities.boundaries.tolist(), len(Z) - 1]
     found = repetitions.level(Z, prims, kind, strengths, paths, fps, space=space,
-                              stretches=list(itertools.pairwise(edges)), mirrored=mirrored)
+                              stretches=list(itertools.pairwise(edges)), mirrored=mirrored, finer=finer)
     if level == "primitive":  # each primitive in the segment of this level it starts in
         at = np.searchsorted(found.boundaries, [a for a, _ in prims], side="right")
         spread = {k: v[at] for k, v in
@@ -285,6 +287,12 @@ def _structure(Z: np.ndarray, level: str, rows: np.ndarray, strengths: np.ndarra
         "repetitions": found.numbers,
         "loops": found.loops,
     }
+
+
+def finer(settings: Settings) -> bool:
+    """Whether a granularity finer than its method's own is asked (HCC and HCC+): nested repetitions are then
+    cut at every repetition of the finer scale (every saw stroke), not once a block (a slice)."""
+    return settings.method in HIERARCHIES and settings.angle < DEFAULT_MERGE_ANGLE[settings.method]
 
 
 def _strengths(Z: np.ndarray, rows: np.ndarray, strengths: np.ndarray, boundaries: np.ndarray) -> np.ndarray:
@@ -360,7 +368,7 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
            _structure(reduction.Z, settings.level, rows, strengths, fps=fps, space=space, mirrored=mirrored,
-                      found_activities=found))  # fmt: skip
+                      found_activities=found, finer=finer(settings)))  # fmt: skip
     t5 = time.perf_counter()
     return Segmentation(
         **cut,

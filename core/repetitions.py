@@ -57,7 +57,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import hccplus, periods
+from . import hccplus, nesting, periods
 from . import kinds as _kinds
 from .baselines import speed
 
@@ -380,14 +380,16 @@ def _seam(before: list[tuple[int, int]], after: list[tuple[int, int]], edges: np
 def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray, strengths: np.ndarray,
           paths: np.ndarray | None = None, fps: float = 60.0, loop_s: float | None = None,
           space: np.ndarray | None = None, stretches: Sequence[tuple[int, int]] = (),
-          mirrored: np.ndarray | None = None) -> Level:  # fmt: skip
+          mirrored: np.ndarray | None = None, finer: bool = False) -> Level:  # fmt: skip
     """The repetition level of a take from its primitives (``segments``, rows), their ``kinds`` and the
     strengths of the boundaries between them (``paths``: the primitives' :func:`core.kinds.paths` in
     ``space``, the rows kinds are read in, default ``Z``, when the caller has them).
 
     ``stretches``: the take's activities (rows); one that the bouts of kinds leave mostly uncovered is a bout
     when it comes back to itself (:func:`core.periods.period`, its ``mirrored`` rows too), its repetitions cut
-    a period apart (:func:`_periodic`)."""
+    a period apart (:func:`_periodic`).  Bouts whose blocks repeat (the strokes of one slice, then the
+    next's) are read a block at a time (:func:`core.nesting.coarser`), or a repetition at a time when
+    ``finer``."""
     s = speed(Z)
     m = len(segments)
     rows = np.array([a for a, _ in segments] + ([segments[-1][1]] if m else []), dtype=np.int64)
@@ -398,9 +400,45 @@ def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray,
     P = _kinds.paths(space, segments) if paths is None else paths
     found = bouts(np.asarray(kinds), rows, P, edges, s[rows[:m]]) if m else []
     found = joined(found, space, rows, edges) if m else []
+    if finer and m:
+        found = _inner(found, np.asarray(kinds), rows, P, edges, s[rows[:m]])
     if m and len(stretches):
-        return _cut(Z, rows, rests, _periodic(found, space, mirrored, rows, edges, stretches, fps), fps, loop_s)
-    return _cut(Z, rows, rests, [[(int(rows[a]), int(rows[b])) for a, b in reps] for reps in found], fps, loop_s)
+        spans = _periodic(found, space, mirrored, rows, edges, stretches, fps)
+    else:
+        spans = [[(int(rows[a]), int(rows[b])) for a, b in reps] for reps in found]
+    if not finer and len(spans) > 0:
+        spans = nesting.coarser(spans, space, s, _resting(s), rows, DURATION, STEADY, MIN_REPEATS)
+    return _cut(Z, rows, rests, spans, fps, loop_s)
+
+
+def _resting(s: np.ndarray) -> float:
+    """The speed (per row) below which a stretch holds still: HCC+'s rests, :data:`core.hccplus.REST` of the
+    take's moving speed."""
+    return hccplus.REST * float(np.percentile(s, hccplus.MOVING_PERCENTILE)) if len(s) else 0.0
+
+
+def _inner(found: list[list[tuple[int, int]]], kinds: np.ndarray, rows: np.ndarray, P: np.ndarray, edges: np.ndarray,
+           slowness: np.ndarray) -> list[list[tuple[int, int]]]:  # fmt: skip
+    """``found`` with every repetition that holds a bout of its own (:func:`bouts` over its primitives alone:
+    the strokes of one slice, the steps of a stride) cut into that bout's repetitions, the rest of it left
+    outside any bout: the finer scale of nested repetitions."""
+    out: list[list[tuple[int, int]]] = []
+    for reps in found:
+        kept: list[tuple[int, int]] = []
+        for a, b in reps:
+            ends = edges[a : b + 1].copy()
+            ends[[0, -1]] = np.inf
+            inside = bouts(kinds[a:b], rows[a : b + 1], P[a:b], ends, slowness[a:b]) if b - a >= MIN_PRIMITIVES else []
+            if not inside:
+                kept.append((a, b))
+                continue
+            if kept:
+                out.append(kept)
+                kept = []
+            out += [[(a + i, a + j) for i, j in inner] for inner in inside]
+        if kept:
+            out.append(kept)
+    return out
 
 
 def _cut(Z: np.ndarray, rows: np.ndarray, rests: np.ndarray, found: list[list[tuple[int, int]]], fps: float,
@@ -453,7 +491,7 @@ def _periodic(found: Bouts, Y: np.ndarray, mirrored: np.ndarray | None, rows: np
     (:data:`core.hccplus.REST` of the take's moving speed) holds still: its noise is no period."""
     out = [[(int(rows[a]), int(rows[b])) for a, b in reps] for reps in found]
     s = speed(Y)
-    resting = hccplus.REST * float(np.percentile(s, hccplus.MOVING_PERCENTILE)) if len(s) else 0.0
+    resting = _resting(s)
     for a, b in stretches:
         inside = np.zeros(b - a, dtype=bool)
         for reps in out:

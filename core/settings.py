@@ -78,7 +78,9 @@ class Settings:
         "primitive",
         "Cut At",
         "primitive: a cut between every two primitives; repetition: a cut where each repetition of a repeated "
-        "pattern of primitive kinds starts and where the last one ends, and at the rests between other movements; "
+        "pattern of primitive kinds starts and where the last one ends, and at the rests between other movements "
+        "(strokes in blocks that repeat, a slice of bread's, a block at a time; each stroke at a granularity finer "
+        "than the method's own); "
         "activity: a cut where one activity (a bout of one movement, a stretch of another) gives way to the next",
         choices=LEVELS,
     )

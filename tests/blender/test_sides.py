@@ -64,3 +64,32 @@ def test_knee_raises_on_alternate_legs_are_one_bout_a_repetition_a_side_read_fro
     take = ext.mocapseg_addon.pose_features.read(obj)
     blind = ext.core.segment(take.features, fps, level="repetition", heading=take.heading)
     assert not (blind.bouts >= 0).any()
+
+
+def _toe_height(obj: bpy.types.Object, scene: bpy.types.Scene, first: int, last: int) -> np.ndarray:
+    """The lower toe's height per frame ``first``..``last`` (Blender's Z up), from the evaluated pose."""
+    toes = [obj.pose.bones[name] for name in ("LeftToeBase", "RightToeBase")]
+    heights = []
+    for frame in range(first, last + 1):
+        scene.frame_set(frame)
+        heights.append(min((obj.matrix_world @ pb.head).z for pb in toes))
+    return np.array(heights)
+
+
+def test_each_of_01_01s_ten_jumps_is_one_repetition_starting_on_the_ground(ext, fresh) -> None:
+    """01_01's forward jumps, in three runs with turns between, counted by the toes: ten flights (both toes above
+    two fifths of their range), each inside a repetition of its own, every repetition starting on the ground."""
+    scene = fresh
+    obj = import_bvh("01_01.bvh")
+    seg = ext.mocapseg_addon.api.segment(obj, level="repetition")
+    first, last = (round(f) for f in obj.animation_data.action.frame_range)
+    toe = _toe_height(obj, scene, first, last)
+    low, high = np.percentile(toe, 1), np.percentile(toe, 99)
+    air = (toe - low) / (high - low) > 0.4
+    rises = np.flatnonzero(np.diff(air.astype(int)) == 1) + 1 + first  # the frames each flight begins
+    flights = [f for f in rises.tolist() if air[f - first : f - first + 6].all()]
+    assert len(flights) == 10
+    reps = [(a, b) for (a, b), n in zip(seg.segment_frames, seg.repetitions.tolist(), strict=True) if n]
+    assert len(reps) == 10
+    assert [sum(a <= f < b for f in flights) for a, b in reps] == [1] * 10
+    assert all((toe[a - first] - low) / (high - low) < 0.25 for a, _ in reps)

@@ -457,6 +457,20 @@ def test_one_short_repetition_does_not_break_a_bout_of_varying_ones():
     assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
 
 
+@pytest.mark.parametrize("strokes", [[8, 6, 7, 8], [10, 12, 9]])
+def test_nested_strokes_give_both_scales(strokes):
+    # slices of many strokes: by default one repetition a slice, the unit people cut, starting at its reach;
+    # a granularity finer than HCC+'s own gives a repetition at every stroke (and the reaches and returns)
+    X, starts, t = sawing(strokes, [30] * len(strokes), seed=0)
+    seg, reps = repetitions_of(X)
+    assert len(reps) == len(strokes)
+    assert np.abs(np.array([a for a, _ in reps] + [reps[-1][1]]) - [*starts, t]).max() <= 0.1 * FPS
+    fine = seg.at(merge_angle=25.0)
+    assert int((fine.repetitions > 0).sum()) == sum(strokes)
+    # and back: the coarse reading is the default's, not a state the finer one left behind
+    assert np.array_equal(fine.at(merge_angle=seg.settings.merge_angle).boundaries, seg.boundaries)
+
+
 def test_a_bout_of_reaches_whose_strokes_change_kind_is_read_once_a_reach():
     # 23 repetitions of a reach, the strokes (one primitive whose kind changes with how many strokes it
     # holds) and the return: kind 5 comes back every few repetitions, and a run anchored on it, four long

@@ -26,6 +26,7 @@ import time
 from pathlib import Path
 
 import activities
+import another_person
 import labels
 import nested
 import numpy as np
@@ -349,6 +350,7 @@ def main() -> None:
     fast = repetitions.fast_table()
     exercises = activities.exercises_table()
     penalties = activities.penalty_table()
+    other_person = another_person.table()
     kind_tolerances = activities.tolerance_table()
     stability, _ = stability_table(chosen)
     speeds, per_method = speed_table(chosen, repeats=5)
@@ -574,6 +576,12 @@ The penalty (exercises in sample; pick-and-place, one task a recording, out of s
 The kind tolerance:
 
 {kind_tolerances}
+
+The same takes as another person might do them (bench/another_person.py): all three changed one way,
+labels alongside, scored as above, with the share of frames inside bouts of repetitions
+(bench/periods.py). No constant was chosen on these rows:
+
+{other_person}
 
 ## Real takes without labels
 

@@ -33,6 +33,8 @@ from scipy.cluster.hierarchy import fcluster, linkage
 from scipy.ndimage import uniform_filter1d
 from scipy.spatial.distance import cdist, squareform
 
+from . import periods
+
 #: windows are read this often (Hz) ...
 RATE_HZ = 10.0
 #: ... each this long (seconds): the mean and spread over one second
@@ -78,6 +80,10 @@ def windows(F: np.ndarray, fps: float) -> np.ndarray:
     return np.hstack([mean, spread])[:: step(fps)]
 
 
+#: rows of the kernel band computed in one matrix product (a speed setting: the cuts do not depend on it)
+KERNEL_ROWS = 64
+
+
 def change_points(W: np.ndarray, penalty: float | None = None, min_len: int = 10, max_len: int = 600) -> np.ndarray:
     """Where the least-cost partition of windows ``W`` cuts (window indices, ascending): each stretch costs the
     sum of its windows' kernel distance to the stretch's mean in feature space (a Gaussian kernel of width
@@ -97,9 +103,17 @@ def change_points(W: np.ndarray, penalty: float | None = None, min_len: int = 10
     best[0] = -penalty
     back = np.zeros(n + 1, dtype=np.int64)
     block = np.zeros(1)  # block[m]: the kernel summed over the last m windows before the current end, squared
+    squares = np.sum(centred * centred, axis=1)
+    band, band_rows, band_from = np.empty((0, 0)), 0, 0  # the kernel of windows [band_rows, +KERNEL_ROWS) ...
     for b in range(1, n + 1):
         lo = max(0, b - max_len)
-        k = np.exp(-gamma * ((centred[lo:b] - centred[b - 1]) ** 2).sum(axis=1))[::-1]  # k[m]: window b-1-m
+        if b - 1 >= band_rows + len(band):  # ... with the max_len windows before each: the next rows, one product
+            band_rows, band_from = b - 1, lo
+            end = min(n, band_rows + KERNEL_ROWS)
+            square = (squares[band_rows:end, None] + squares[None, lo:end]
+                      - 2.0 * centred[band_rows:end] @ centred[lo:end].T)  # fmt: skip
+            band = np.exp(-gamma * np.maximum(square, 0.0))
+        k = band[b - 1 - band_rows, lo - band_from : b - band_from][::-1]  # k[m]: window b-1-m with b-1
         grown = np.empty(len(k) + 1)
         grown[0] = 0.0
         grown[1:] = block[: len(k)] + 2.0 * np.cumsum(k) - 1.0
@@ -168,15 +182,19 @@ def first_seen(labels: np.ndarray) -> np.ndarray:
 
 
 def find(F: np.ndarray, fps: float, still: np.ndarray | None = None, moving: np.ndarray | None = None,
-         Z: np.ndarray | None = None) -> Activities:  # fmt: skip
+         Z: np.ndarray | None = None, Y: np.ndarray | None = None, mirrored: np.ndarray | None = None) -> Activities:
     """A take's activities from its filtered feature rows ``F`` (frames x columns) at ``fps``; their poses in
     every feature column when ``F`` holds only the ``moving`` ones, the others at ``still`` (the take's first
     row), so takes that move other columns can be compared.  The windows are read in ``Z`` when given (the
-    same rows on the take's principal components: far fewer columns, the same cuts)."""
+    same rows on the take's principal components: far fewer columns, the same cuts).  Where ``Y`` is given
+    (the rows periods are read in, ``mirrored`` beside them), a cut the motion comes back to itself across is
+    no cut (:func:`_through`)."""
     s = step(fps)
     W = windows(F if Z is None else Z, fps)
     cuts = change_points(W, min_len=max(2, round(MIN_S * RATE_HZ)), max_len=round(MAX_S * RATE_HZ))
     rows = np.minimum(cuts * s, len(F) - 1)
+    if Y is not None:
+        rows = _through(rows, Y, mirrored, fps)
     edges = [0, *rows.tolist(), len(F)]
     poses = [F[a:b:s] for a, b in itertools.pairwise(edges)]
     kinds = cluster(poses)
@@ -188,6 +206,51 @@ def find(F: np.ndarray, fps: float, still: np.ndarray | None = None, moving: np.
     merged_edges = [0, *merged_rows.tolist(), len(F)]
     merged = [_full(F[a:b:s], still, moving) for a, b in itertools.pairwise(merged_edges)]
     return Activities(merged_rows.astype(np.int64), first_seen(kinds[np.r_[0, keep + 1]]), tuple(merged))
+
+
+def _through(rows: np.ndarray, Y: np.ndarray, mirrored: np.ndarray | None, fps: float) -> np.ndarray:
+    """``rows`` (activity cuts) without those inside a bout: where the two activities either side come back
+    to themselves together (:func:`core.periods.period`, within its ``RETURN``), neither does alone, and the
+    motion before the cut comes back after it as near (:func:`_across`).  A window of one second cannot hold
+    the mean pose of a slow cycle (a twist to each side, 3-4 s), so the halves of a short bout of it read as
+    two activities, neither holding two cycles; a bout that comes back alone keeps its ends."""
+    def period(lo: int, hi: int) -> periods.Period | None:
+        return periods.period(Y[lo:hi], fps, None if mirrored is None else mirrored[lo:hi])
+
+    kept: list[int] = []
+    edges = [0, *rows.tolist(), len(Y)]
+    alone = {}  # (first row, end) -> its period: each activity is read once as the left and once as the right
+    for i in range(1, len(edges) - 1):
+        a, c, b = (kept[-1] if kept else 0), edges[i], edges[i + 1]
+        if any((alone.setdefault(ends, period(*ends)) is not None) for ends in ((a, c), (c, b))):
+            kept.append(c)
+            continue
+        found = period(a, b)
+        flip = None if mirrored is None else mirrored[a:b]
+        if found is None or _across(Y[a:b], flip, c - a, found, fps) > periods.RETURN:
+            kept.append(c)
+    return np.array(kept, dtype=np.int64)
+
+
+def _across(Y: np.ndarray, mirrored: np.ndarray | None, cut: int, found: periods.Period, fps: float) -> float:
+    """How unlike the poses up to a lag before row ``cut`` of ``Y`` are those a lag later, past the cut (their
+    mirrors when ``found.mirrored``), at the nearest lag within :data:`core.periods.DRIFT` of the period: the
+    root-mean-square distance over that of two unrelated poses within a period of the cut, read at
+    :data:`core.periods.RATE_HZ` as :func:`core.periods.period` reads its stretch."""
+    step = max(1, round(fps / periods.RATE_HZ))
+    period = round(found.rows)
+    other = mirrored if (found.mirrored and mirrored is not None) else Y
+    near = Y[max(0, cut - period) : cut + period]  # a period either side: how far unrelated poses lie here
+    base = np.sqrt(2 * np.mean(np.sum((near - near.mean(axis=0)) ** 2, axis=1)))
+    if base <= 0:
+        return 0.0
+    best = np.inf
+    for lag in range(round(periods.DRIFT[0] * period), round(periods.DRIFT[1] * period) + 1, step):
+        t = np.arange(max(0, cut - lag), min(cut, len(Y) - lag), step)  # each pair straddles the cut
+        if t.size * 2 * step < lag:
+            continue
+        best = min(best, float(np.sqrt(np.mean(np.sum((other[t + lag] - Y[t]) ** 2, axis=1)))))
+    return best / base
 
 
 def _full(rows: np.ndarray, still: np.ndarray | None, moving: np.ndarray | None) -> np.ndarray:

@@ -364,7 +364,8 @@ def segment(features: np.ndarray, fps: float, settings: Settings | None = None, 
     t2 = time.perf_counter()
     rows, strengths, levels = _cuts(reduction.Z, fps, settings, None)
     t3 = time.perf_counter()
-    found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail)
+    found = activities.find(filtered, fps, X[0], moving if moving.size else np.array([0]), reduction.detail,
+                            reduction.Z if space is None else space, mirrored)
     t4 = time.perf_counter()
     cut = (_activities(found) if settings.level == "activity" else
            _structure(reduction.Z, settings.level, rows, strengths, fps=fps, space=space, mirrored=mirrored,

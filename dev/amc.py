@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from scipy import signal
 
 from ..core import features, mirror
 
@@ -83,6 +84,16 @@ def read(name: str, data: Path = DATA) -> Take:
     if len(per_frame) < frames:
         per_frame = np.concatenate([per_frame, np.full(frames - len(per_frame), per_frame[-1])])
     return Take(name, {b: a[:frames] for b, a in angles.items()}, names, per_frame[:frames])
+
+
+def at_tempo(take: Take, up: int, down: int) -> Take:
+    """``take`` done ``down / up`` times as fast: its angles (unwrapped) resampled by ``up / down``, the frame
+    rate and each frame's label kept, as another person might do the same exercises more slowly or quickly."""
+    angles = {b: signal.resample_poly(np.unwrap(a, period=360.0, axis=0), up, down, axis=0, padtype="line")
+              for b, a in take.angles.items()}  # fmt: skip
+    n = min(len(a) for a in angles.values())
+    labels = take.labels[np.minimum(np.round(np.arange(n) * down / up).astype(int), len(take.labels) - 1)]
+    return Take(take.name, {b: a[:n] for b, a in angles.items()}, take.channels, labels, take.fps)
 
 
 def load(data: Path = DATA) -> list[Take]:

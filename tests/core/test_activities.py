@@ -7,6 +7,7 @@ import pytest
 
 from mocapseg import core
 from mocapseg.core import activities
+from mocapseg.dev import amc
 
 FPS = 60.0
 
@@ -82,3 +83,42 @@ def test_energy_is_zero_for_one_distribution_and_near_one_for_two_far_apart():
 def test_a_take_too_short_to_hold_two_activities_is_one(seconds):
     seg = core.segment(jacks(seconds), FPS, level="activity")
     assert seg.boundaries.size == 0 and seg.kinds.tolist() == [0]
+
+
+def _exercises(name: str, up: int = 1, down: int = 1) -> tuple[amc.Take, core.Segmentation, np.ndarray]:
+    """A warm-up of ``cmu_exercises`` at ``down / up`` times its tempo, segmented as the add-on reads a take
+    (the root's rotation as its heading, its sides mirrored), and its label changes (rows)."""
+    take = amc.at_tempo(amc.read(name), up, down) if up != down else amc.read(name)
+    seg = core.segment(take.features(), take.fps, heading=range(4), mirror=take.mirror())
+    return take, seg, np.flatnonzero(np.diff(take.labels)) + 1
+
+
+def test_a_short_slow_bout_whose_halves_hold_less_than_two_cycles_each_is_one_activity_and_one_bout():
+    # 13_31 a fifth slower: its first twist lasts 4.1 s, a turn to each side 1.9 s; one-second windows read its
+    # halves as two activities, neither coming back by itself, and the bout was lost with the cut between them
+    take, seg, truth = _exercises("13_31", 5, 4)
+    cuts = seg.at(level="activity").boundaries
+    assert not ((cuts > take.fps) & (cuts < truth[0] - take.fps)).any()
+    assert np.abs(cuts - truth[0]).min() <= take.fps
+    reps = seg.at(level="repetition")
+    inside = np.zeros(seg.frames, dtype=bool)
+    for (a, b), bout in zip(reps.segments, reps.bouts.tolist(), strict=True):
+        inside[a:b] |= bout >= 0
+    assert inside[: truth[0]].mean() > 0.9
+
+
+def test_two_bouts_that_each_come_back_by_themselves_keep_the_cut_between_them_however_alike_they_move():
+    # 13_29's toe touches (2.1 s a side) and knee raises (2.8 s) come back to themselves together too, at 1.4 s
+    take, seg, truth = _exercises("13_29")
+    cuts = seg.at(level="activity").boundaries
+    assert len(cuts) == len(truth)
+    assert np.abs(cuts - truth).max() <= take.fps
+
+
+def test_the_kernel_band_read_a_block_of_rows_at_a_time_gives_the_cuts_of_one_row_at_a_time(monkeypatch):
+    X = np.vstack([jacks(8), squats(10), jacks(8, seed=1), squats(12, seed=2)])
+    W = activities.windows(X, FPS)
+    blocks = activities.change_points(W)
+    monkeypatch.setattr(activities, "KERNEL_ROWS", 1)
+    assert np.array_equal(activities.change_points(W), blocks)
+    assert len(blocks) == 3

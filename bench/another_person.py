@@ -10,7 +10,8 @@ changes all three takes one such way, labels alongside, and scores what
 the table in bench/activities.py and bench/periods.py score: the share of
 frames inside bouts of repetitions, bout boundaries at 1 s, and the kinds
 across the three takes (normalised Hamming, ARI), with the number of kinds
-found.  No constant was chosen on these rows.
+found, beside the peer of bench/activities.py (ruptures' KernelCPD at the penalty best on the takes as
+recorded).  No constant was chosen on these rows.
 """
 
 from __future__ import annotations
@@ -24,7 +25,8 @@ import repetitions
 from scipy.spatial.transform import Rotation
 
 from mocapseg import core
-from mocapseg.core import mirror
+from mocapseg.core import activities, mirror
+from mocapseg.core.lowpass import lowpass
 from mocapseg.dev import amc
 
 
@@ -87,8 +89,21 @@ CHANGES: dict[str, Callable[[amc.Take], Version]] = {
 }
 
 
+#: the peer's penalty: the best on the takes as recorded (bench/activities.py, ``exercises_table``)
+PEER_PENALTY = 10.0
+
+
+def _peer_f1(versions: list[Version]) -> float:
+    """ruptures' KernelCPD (bench/activities.py's peer) on the versions: its bout boundaries' F1 at 1 s."""
+    takes = [(v, v.features, None) for v in versions]
+    windows = [activities.windows(lowpass(v.features, v.fps, 3.0, 5), v.fps) for v in versions]
+    cuts, _ = bench_activities._peer(takes, windows, PEER_PENALTY)
+    return bench_activities.f1(cuts, [np.flatnonzero(np.diff(v.labels)) + 1 for v in versions], versions[0].fps)
+
+
 def scores(versions: list[Version]) -> dict[str, float]:
-    """Frames in bouts, bout boundaries F1 at 1 s, kinds found, Hamming and ARI over the versions."""
+    """Frames in bouts, bout boundaries F1 at 1 s (ours and the peer's), kinds found, Hamming and ARI over the
+    versions."""
     inside = total = 0
     found, truth, segs = [], [], []
     for v in versions:
@@ -107,7 +122,7 @@ def scores(versions: list[Version]) -> dict[str, float]:
     frames = np.concatenate([np.repeat(k, np.diff([0, *s.boundaries.tolist(), s.frames]))
                              for k, s in zip(kinds, segs, strict=True)])  # fmt: skip
     true = np.concatenate([v.labels for v in versions])
-    return {"coverage": inside / total, "f1": bench_activities.f1(found, truth, fps),
+    return {"coverage": inside / total, "f1": bench_activities.f1(found, truth, fps), "peer": _peer_f1(versions),
             "kinds": len(np.unique(frames)), "hamming": bench_activities.hamming(true, frames),
             "ari": repetitions.adjusted_rand(list(true), list(frames))}  # fmt: skip
 
@@ -115,11 +130,12 @@ def scores(versions: list[Version]) -> dict[str, float]:
 def table() -> str:
     takes = amc.load()
     true_kinds = len(np.unique(np.concatenate([t.labels for t in takes])))
-    rows = ["| the takes, changed | frames in bouts | bout boundaries F1 at 1 s | kinds (true: "
-            f"{true_kinds}) | Hamming | ARI |", "|---|---:|---:|---:|---:|---:|"]  # fmt: skip
+    rows = ["| the takes, changed | frames in bouts | bout boundaries F1 at 1 s | the peer's (KernelCPD) | kinds "
+            f"(true: {true_kinds}) | Hamming | ARI |", "|---|---:|---:|---:|---:|---:|---:|"]  # fmt: skip
     for label, change in CHANGES.items():
         s = scores([change(t) for t in takes])
-        rows.append(f"| {label} | {s['coverage']:.3f} | {s['f1']:.3f} | {s['kinds']} | {s['hamming']:.3f} | "
+        rows.append(f"| {label} | {s['coverage']:.3f} | {s['f1']:.3f} | {s['peer']:.3f} | {s['kinds']} | "
+                    f"{s['hamming']:.3f} | "
                     f"{s['ari']:.3f} |")  # fmt: skip
     return "\n".join(rows)
 

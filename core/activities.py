@@ -210,10 +210,12 @@ def find(F: np.ndarray, fps: float, still: np.ndarray | None = None, moving: np.
 
 def _through(rows: np.ndarray, Y: np.ndarray, mirrored: np.ndarray | None, fps: float) -> np.ndarray:
     """``rows`` (activity cuts) without those inside a bout: where the two activities either side come back
-    to themselves together (:func:`core.periods.period`, within its ``RETURN``), neither does alone, and the
-    motion before the cut comes back after it as near (:func:`_across`).  A window of one second cannot hold
-    the mean pose of a slow cycle (a twist to each side, 3-4 s), so the halves of a short bout of it read as
-    two activities, neither holding two cycles; a bout that comes back alone keeps its ends."""
+    to themselves together (:func:`core.periods.period`, within its ``RETURN``), neither does alone, each
+    lasts one of their periods but not two, and the motion before the cut comes back after it as near
+    (:func:`_across`).  A window of one second cannot hold the mean pose of a slow cycle (a twist to each
+    side, 3-4 s), so the halves of a short bout of it read as two activities, each holding one cycle but
+    not two; a bout that comes back alone keeps its ends, and so does a stretch that holds two periods and
+    does not come back."""
     def period(lo: int, hi: int) -> periods.Period | None:
         return periods.period(Y[lo:hi], fps, None if mirrored is None else mirrored[lo:hi])
 
@@ -227,7 +229,8 @@ def _through(rows: np.ndarray, Y: np.ndarray, mirrored: np.ndarray | None, fps: 
             continue
         found = period(a, b)
         flip = None if mirrored is None else mirrored[a:b]
-        if found is None or _across(Y[a:b], flip, c - a, found, fps) > periods.RETURN:
+        if (found is None or not found.rows <= min(c - a, b - c) <= max(c - a, b - c) < 2 * found.rows
+                or _across(Y[a:b], flip, c - a, found, fps) > periods.RETURN):  # fmt: skip
             kept.append(c)
     return np.array(kept, dtype=np.int64)
 

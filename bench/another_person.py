@@ -21,11 +21,12 @@ from dataclasses import dataclass
 
 import activities as bench_activities
 import numpy as np
+import periods
 import repetitions
 from scipy.spatial.transform import Rotation
 
 from mocapseg import core
-from mocapseg.core import activities, mirror
+from mocapseg.core import activities, features, mirror
 from mocapseg.core.lowpass import lowpass
 from mocapseg.dev import amc
 
@@ -71,9 +72,7 @@ def _turned(degrees: float) -> Callable[[amc.Take], Version]:
         X = v.features.copy()
         root = X[:, 0:4]  # w x y z, the root's rotation (repetitions.ROOT)
         turned = Rotation.from_euler("y", degrees, degrees=True) * Rotation.from_quat(root[:, [1, 2, 3, 0]])
-        q = turned.as_quat()[:, [3, 0, 1, 2]]
-        q = -q if q[:, 0].mean() < 0 else q  # the track's own sign, as core.features gives it
-        X[:, 0:4] = q
+        X[:, 0:4] = features.continuous_quaternions(turned.as_quat()[:, [3, 0, 1, 2]])  # the signs a take gets
         return Version(v.name, X, v.fps, v.labels, v.mirror)
 
     return change
@@ -93,37 +92,30 @@ CHANGES: dict[str, Callable[[amc.Take], Version]] = {
 PEER_PENALTY = 10.0
 
 
-def _peer_f1(versions: list[Version]) -> float:
-    """ruptures' KernelCPD (bench/activities.py's peer) on the versions: its bout boundaries' F1 at 1 s."""
+def _peer_cuts(versions: list[Version]) -> list[np.ndarray]:
+    """ruptures' KernelCPD (bench/activities.py's peer) on the versions: its bout boundaries (rows)."""
     takes = [(v, v.features, None) for v in versions]
     windows = [activities.windows(lowpass(v.features, v.fps, 3.0, 5), v.fps) for v in versions]
-    cuts, _ = bench_activities._peer(takes, windows, PEER_PENALTY)
-    return bench_activities.f1(cuts, [np.flatnonzero(np.diff(v.labels)) + 1 for v in versions], versions[0].fps)
+    return bench_activities._peer(takes, windows, PEER_PENALTY)[0]
 
 
 def scores(versions: list[Version]) -> dict[str, float]:
     """Frames in bouts, bout boundaries F1 at 1 s (ours and the peer's), kinds found, Hamming and ARI over the
     versions."""
     inside = total = 0
-    found, truth, segs = [], [], []
+    segs = []
     for v in versions:
         seg = core.segment(v.features, v.fps, heading=repetitions.ROOT, mirror=v.mirror)
-        reps = seg.at(level="repetition")
-        rows = np.zeros(len(v.labels), dtype=bool)
-        for (a, b), bout in zip(reps.segments, reps.bouts.tolist(), strict=True):
-            rows[a:b] |= bout >= 0
+        rows = periods.in_bouts(seg.at(level="repetition"))
         inside, total = inside + int(rows.sum()), total + len(rows)
-        acts = seg.at(level="activity")
-        segs.append(acts)
-        found.append(acts.boundaries)
-        truth.append(np.flatnonzero(np.diff(v.labels)) + 1)
+        segs.append(seg.at(level="activity"))
     fps = versions[0].fps
-    kinds = core.grouping.activity_kinds(segs)
-    frames = np.concatenate([np.repeat(k, np.diff([0, *s.boundaries.tolist(), s.frames]))
-                             for k, s in zip(kinds, segs, strict=True)])  # fmt: skip
+    truth = [np.flatnonzero(np.diff(v.labels)) + 1 for v in versions]
+    frames, kinds = bench_activities._kinds_of(versions, segs)
     true = np.concatenate([v.labels for v in versions])
-    return {"coverage": inside / total, "f1": bench_activities.f1(found, truth, fps), "peer": _peer_f1(versions),
-            "kinds": len(np.unique(frames)), "hamming": bench_activities.hamming(true, frames),
+    return {"coverage": inside / total, "f1": bench_activities.f1([s.boundaries for s in segs], truth, fps),
+            "peer": bench_activities.f1(_peer_cuts(versions), truth, fps), "kinds": kinds,
+            "hamming": bench_activities.hamming(true, frames),
             "ari": repetitions.adjusted_rand(list(true), list(frames))}  # fmt: skip
 
 

@@ -62,15 +62,21 @@ def _cell(p: periods.Period | None, fps: float) -> str:
     return "none" if p is None else f"{p.unlike:.2f} at {p.rows / fps:.1f} s{' (sides)' if p.mirrored else ''}"
 
 
+def in_bouts(seg: core.Segmentation) -> np.ndarray:
+    """Per frame of a repetition-level segmentation: whether it lies inside a bout of repetitions."""
+    inside = np.zeros(seg.frames, dtype=bool)
+    for (a, b), bout in zip(seg.segments, seg.bouts.tolist(), strict=True):
+        inside[a:b] |= bout >= 0
+    return inside
+
+
 def coverage(mirrored: bool = True) -> tuple[float, dict[str, float]]:
     """The share of the exercise takes' frames inside bouts of repetitions, in all and per exercise."""
     inside_all, total, per = 0, 0, {}
     for take in amc.load():
         seg = core.segment(take.features(), take.fps, heading=repetitions.ROOT,
                            mirror=take.mirror() if mirrored else None).at(level="repetition")  # fmt: skip
-        inside = np.zeros(len(take.labels), dtype=bool)
-        for (a, b), bout in zip(seg.segments, seg.bouts.tolist(), strict=True):
-            inside[a:b] |= bout >= 0
+        inside = in_bouts(seg)
         inside_all, total = inside_all + int(inside.sum()), total + len(inside)
         for label in np.unique(take.labels).tolist():
             per.setdefault(amc.EXERCISES[label], []).append(inside[take.labels == label])

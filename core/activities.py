@@ -221,10 +221,16 @@ def _through(rows: np.ndarray, Y: np.ndarray, mirrored: np.ndarray | None, fps: 
 
     kept: list[int] = []
     edges = [0, *rows.tolist(), len(Y)]
-    alone = {}  # (first row, end) -> its period: each activity is read once as the left and once as the right
+    alone: dict[tuple[int, int], periods.Period | None] = {}  # each activity is read as the left and the right
+
+    def comes_back(lo: int, hi: int) -> bool:
+        if (lo, hi) not in alone:
+            alone[lo, hi] = period(lo, hi)
+        return alone[lo, hi] is not None
+
     for i in range(1, len(edges) - 1):
         a, c, b = (kept[-1] if kept else 0), edges[i], edges[i + 1]
-        if any((alone.setdefault(ends, period(*ends)) is not None) for ends in ((a, c), (c, b))):
+        if comes_back(a, c) or comes_back(c, b):
             kept.append(c)
             continue
         found = period(a, b)

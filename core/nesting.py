@@ -77,6 +77,13 @@ def _typical(reps: list[tuple[int, int]]) -> float:
     return float(np.median([b - a for a, b in reps]))
 
 
+def _even(reps: list[tuple[int, int]], steady: float) -> bool:
+    """Whether every repetition lasts within ``steady`` times the median, longer or shorter."""
+    lengths = np.array([b - a for a, b in reps], dtype=float)
+    typical = float(np.median(lengths))
+    return bool(((lengths * steady >= typical) & (lengths <= steady * typical)).all())
+
+
 def _middle(reps: list[tuple[int, int]]) -> tuple[int, int]:
     """A bout's middle repetition: the one least likely to hold a move besides the movement."""
     return reps[len(reps) // 2]
@@ -87,7 +94,7 @@ def _one_movement(Y: np.ndarray, rows: np.ndarray, before: tuple[int, int], afte
     ``after`` read from each primitive boundary inside it (``rows``) for as long, within the kinds' tolerance
     of ``before``."""
     a, b = after
-    starts = [a, *rows[(rows > a) & (rows < b)].tolist()]
+    starts = [a, *_between(rows, a, b).tolist()]
     shifted = [(s, s + b - a) for s in starts if s + b - a < len(Y)]
     P = kinds.paths(Y, [before, *shifted])
     size = kinds.scales(P)
@@ -142,9 +149,7 @@ def _joined(found: list[tuple[list[tuple[int, int]], np.ndarray | None]], Y: np.
                     reps = _rephased(Y, rows, reps, shared)
                 cuts = sorted({*[a for a, _ in before], *[a for a, _ in reps], reps[-1][1]})
                 joined = list(itertools.pairwise(cuts))
-                lengths = np.array([b - a for a, b in joined], dtype=float)
-                typical = float(np.median(lengths))
-                if ((lengths * steady >= typical) & (lengths <= steady * typical)).all():
+                if _even(joined, steady):
                     out[-1] = (joined, shared)
                     continue
         out.append((reps, pose))
@@ -173,7 +178,7 @@ def _between(rows: np.ndarray, lo: int, hi: int) -> np.ndarray:
 def _candidates(rows: np.ndarray, lo: int, hi: int) -> np.ndarray:
     """Where a move (rows ``lo`` to ``hi``) may start a repetition: the primitive boundaries (``rows``) inside
     it, or where the body passes through without one, every row inside it (its ends are the blocks')."""
-    inside = rows[(rows > lo) & (rows < hi)]
+    inside = _between(rows, lo, hi)
     return inside if inside.size else np.arange(lo + 1, max(hi, lo + 2))
 
 
@@ -242,8 +247,4 @@ def _nested(run: Bouts, Y: np.ndarray, rows: np.ndarray, bounds: tuple[int, int]
         best = _nearest(Y, at, shared) if at.size else own
         ends[k] = best if float(np.linalg.norm(Y[best] - shared)) <= near else own
     reps = list(itertools.pairwise([ends[0], *heads, ends[1]]))
-    lengths = np.array([b - a for a, b in reps], dtype=float)
-    typical = float(np.median(lengths))
-    if not ((lengths * steady >= typical) & (lengths <= steady * typical)).all():
-        return None
-    return reps, shared
+    return (reps, shared) if _even(reps, steady) else None

@@ -522,6 +522,29 @@ def anchored_table() -> str:
     return "\n".join(rows)
 
 
+def hold_table(values: tuple[float, ...] = (float("inf"), 0.0, 0.1, 0.15, 0.2, 0.25, 0.3)) -> str:
+    """How long a hold a bout is re-phased from was chosen (``core.repetitions.HOLD_S``): strict F1 per regime on
+    the tuning seeds, the worst of them strict and phase-free, and out of sample the worst strict F1 at 1/3 s of
+    the repeated work built another way (bench/periodic.py, never used to choose it)."""
+    import periodic
+
+    built_apart = {v.name: [periodic.generate(v, s) for s in periodic.SEEDS] for v in periodic.VARIANTS}
+    rows = _trials_head()
+    rows[0] += " worst phase-free | built another way: worst at 1/3 s strict |"
+    rows[1] += "---:|---:|"
+    trials = [("never (no hold is long enough)" if v == float("inf") else f"{v:g} s", core.repetitions, {"HOLD_S": v})
+              for v in values]  # fmt: skip
+    shipped = f"{core.repetitions.HOLD_S:g} s"
+    for name, got in _trials(trials):  # each trial's constant holds while its scores are read
+        other = {k: score(METHODS[0], t)["third strict"] for k, t in built_apart.items()}
+        worst = min(other, key=other.get)
+        strict = [g["strict"] for g in got]
+        mark = " (shipped)" if name == shipped else ""
+        rows.append(f"| {name}{mark} | " + " | ".join(f"{g:.3f}" for g in strict) + f" | {min(strict):.3f} | "
+                    f"{min(g['free'] for g in got):.3f} | {other[worst]:.3f} ({worst}) |")  # fmt: skip
+    return "\n".join(rows)
+
+
 def fast_table() -> str:
     """How a fast rhythm's two rules were chosen: phase-free F1 per regime on the tuning seeds as shipped, with
     its own components not kept in the PCA (``core.pca.FAST_SHARE``), and with one constant changed."""
@@ -819,4 +842,5 @@ if __name__ == "__main__":
     print(detail_table())
     print(window_table())
     print(anchored_table())
+    print(hold_table())
     print(fast_table())

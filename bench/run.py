@@ -347,6 +347,7 @@ def main() -> None:
     phases = repetitions.phase_table()
     windows = repetitions.window_table()
     anchored = repetitions.anchored_table()
+    holds = repetitions.hold_table()
     fast = repetitions.fast_table()
     exercises = activities.exercises_table()
     penalties = activities.penalty_table()
@@ -471,6 +472,13 @@ was chosen: phase-free F1 (counts exact) per regime on the tuning seeds, without
 with one constant changed at a time:
 
 {anchored}
+
+A bout that begins less than a repetition after a hold starts every repetition where the body leaves it
+(`core.repetitions.HOLD_S`: a still stretch at least this long, and longer than any inside the bout):
+strict F1 per regime on the tuning seeds, the worst strict and phase-free, and the worst strict F1 at
+1/3 s of the repeated work built another way (below), which chose nothing:
+
+{holds}
 
 **Repeated work built another way** (`bench/periodic.py`, seeds {seeds(periodic.SEEDS)}; written after every
 constant was chosen and never used to choose one): each cycle one periodic curve through a real pose

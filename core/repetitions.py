@@ -28,7 +28,10 @@ kinds with the one before.  Such a run is taken before an exact repeat when it c
 The phase (:data:`PHASE`): every repetition of a bout starts at the same
 point of its cycle, where the bout's first full repetition starts; the other
 rule, the rotation of the pattern whose starts are slowest on average, scored
-lower on every measure (bench/repetitions.py, ``phase_table``).  Outside
+lower on every measure (bench/repetitions.py, ``phase_table``).  A bout that begins less than a
+repetition after a hold starts where the body leaves the hold (:func:`_from_hold`): a cycle that leaves
+its start at speed and first slows a part of the way through is first seen as a pattern of kinds from
+that slowing, so the repetitions found from it would each start that far into the cycle.  Outside
 bouts only the rests stay (primitive boundaries of strength 90 degrees or
 more), so the repetition level cuts a take into repetitions and the
 movements between them.
@@ -72,6 +75,13 @@ LOOP_S = 2 / 60
 #: which point of its cycle every repetition of a bout starts at: "slowest" (the rotation of the pattern whose
 #: starts are slowest on average) or "start" (where the bout's first full repetition starts)
 PHASE = "start"
+#: a bout that begins less than a repetition after the body held still this long (seconds), and longer than it
+#: rests anywhere inside the bout, starts its repetitions where the body leaves that hold (:func:`_from_hold`).
+#: Chosen on the repeated-work generator's tuning seeds (bench/repetitions.py, ``hold_table``): at 0 or 0.1 s a
+#: movement's own stop of 0.1 s inside a long cycle re-phased the bout after it (long cycles strict 0.843 ->
+#: 0.824); 0.15-0.3 s give the same table there, and 0.3 s misses the shortest holds of the generator built
+#: another way (bench/periodic.py: swaying 0.904 -> 0.856 strict at 1/3 s)
+HOLD_S = 0.2
 #: the fewest primitives a bout holds: two repetitions of one primitive are not yet a pattern
 MIN_PRIMITIVES = 3
 #: a bout's period is a multiple of the pattern's when the primitives that multiple apart are less than this
@@ -97,6 +107,9 @@ SHARED_KINDS = 0.3
 #: (1: whenever it covers more; 1.5 trails on the worst regime of the tuning seeds, fast 0.908 against 0.911,
 #: ``anchored_table``)
 ANCHORED_OVER = 1.0
+
+
+Bouts = list[list[tuple[int, int]]]
 
 
 @dataclass(frozen=True)
@@ -406,9 +419,48 @@ def level(Z: np.ndarray, segments: Sequence[tuple[int, int]], kinds: np.ndarray,
         spans = _periodic(found, space, mirrored, rows, edges, stretches, fps)
     else:
         spans = [[(int(rows[a]), int(rows[b])) for a, b in reps] for reps in found]
+    # the body leaves a rest where the movement after it starts, and never before the rest's last still row
+    stills = [(a, b, max(c, b + 1)) for a, b, _, c in hccplus.rests(s, fps)[1]]
+    spans = _from_hold(spans, space, fps, stills)
     if not finer and len(spans) > 0:
         spans = nesting.coarser(spans, space, s, _resting(s), rows, DURATION, STEADY, MIN_REPEATS)
     return _cut(Z, rows, rests, spans, fps, loop_s)
+
+
+def _from_hold(spans: Bouts, Y: np.ndarray, fps: float, stills: list[tuple[int, int, int]]) -> Bouts:
+    """``spans`` (bouts of row ranges) with each bout that begins less than a repetition after a hold
+    re-phased to start where the body leaves it, every later start moved back by the same share of the
+    repetition before it: the pattern of kinds was first seen a primitive into the cycle.
+
+    ``stills``: HCC+'s rests in take order, each (first row, last row, where the body leaves it).  A hold
+    lasts :data:`HOLD_S` or more, longer than any rest inside the bout, with no bout between it and this one.
+    The bout is re-phased only when the stretch from the hold is like the part of the next repetition it
+    stands for, and the first repetition so cut like the second (within the kinds' tolerance)."""
+    out: Bouts = []
+    prev = 0
+    lo, hi, leave = (np.array([x[i] for x in stills], dtype=np.int64) for i in range(3))
+    long = hi - lo + 1 >= HOLD_S * fps
+    for reps in spans:
+        first, end = reps[0][0], reps[-1][1]
+        at, to = np.searchsorted(lo, [first, end])  # the rests starting inside the bout, and those before it
+        inner = int((hi - lo)[at:to][hi[at:to] <= end].max(initial=-1))
+        holds = np.flatnonzero(long[:at] & (hi[:at] >= prev) & (hi[:at] - lo[:at] > inner))
+        prev = end
+        hold = int(leave[holds[-1]]) if holds.size else first
+        share = (first - hold) / (reps[0][1] - first)
+        if not 0 < share < 1 or len(reps) < 2:
+            out.append(reps)
+            continue
+        starts = [a for a, _ in reps]
+        moved = [hold] + [b - round(share * (b - a)) for a, b in itertools.pairwise(starts)]
+        ends = [*moved[1:], end]
+        lead = _kinds.paths(Y, [(moved[0], first), (moved[1], starts[1])])
+        whole = _kinds.paths(Y, [(moved[0], ends[0]), (moved[1], ends[1])])
+        if max(float(_kinds.apart(lead, 1)[0]), float(_kinds.apart(whole, 1)[0])) > _kinds.TOLERANCE:
+            out.append(reps)
+            continue
+        out.append(list(zip(moved, ends, strict=True)))
+    return out
 
 
 def _resting(s: np.ndarray) -> float:
@@ -477,9 +529,6 @@ def _cut(Z: np.ndarray, rows: np.ndarray, rests: np.ndarray, found: list[list[tu
 #: variant 0.954 -> 0.830 phase-free); 0.3 and 0.7 gave the exercises 0.784 and 0.850 (0.847 at 0.5, before a
 #: bout spanned its activity; bench/periods.py)
 UNCOVERED = 0.5
-
-
-Bouts = list[list[tuple[int, int]]]
 
 
 def _periodic(found: Bouts, Y: np.ndarray, mirrored: np.ndarray | None, rows: np.ndarray, edges: np.ndarray,

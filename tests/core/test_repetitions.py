@@ -75,6 +75,34 @@ def test_a_bout_whose_posture_drifts_stays_one_bout_of_one_kind():
     assert len(set(seg.kinds[seg.repetitions > 0].tolist())) == 1
 
 
+def swinging(count: int, frames: int, turn: float, lead: int = 45, seed: int = 0):
+    """``count`` cycles of a swing there and back whose reversals fall ``turn`` and ``turn + 1/2`` of the way
+    through each cycle, not where it starts: leaving the hold at speed, a bout's first primitive is a part of a
+    cycle, and its kinds repeat from the first reversal on.  Held ``lead`` frames at both ends.  Returns the
+    features and where each cycle starts (the last: where the bout ends)."""
+    rng = np.random.default_rng(seed)
+    f = (np.arange(count * frames) % frames) / frames
+    x = np.cos(2 * np.pi * (f - turn)) - np.cos(2 * np.pi * turn)
+    path = np.outer(x, [1.0, 0, 0.3, 0, 0.2]) + np.outer(0.3 * np.sin(2 * np.pi * f), [0, 1.0, 0, 0.4, -0.2])
+    X = np.concatenate([np.zeros((lead, 5)), path, np.tile(path[-1], (lead, 1))])
+    return X + rng.normal(scale=1e-3, size=X.shape), lead + frames * np.arange(count + 1)
+
+
+def test_a_bout_that_starts_from_a_hold_starts_every_repetition_where_the_body_leaves_it():
+    X, truth = swinging(8, 90, turn=0.2)
+    seg = core.segment(X, FPS, level="repetition")
+    reps = [(a, b) for (a, b), n in zip(seg.segments, seg.repetitions, strict=True) if n]
+    found = np.array([a for a, _ in reps] + [reps[-1][1]])
+    assert len(found) == len(truth)
+    assert np.abs(found - truth).max() <= 0.1 * FPS  # the first reversal lies 0.3 s into each cycle
+    # a hold shorter than HOLD_S is a movement's own stop: the bout keeps the phase its kinds give
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(repetitions, "HOLD_S", 2 * 45 / FPS)
+        seg = core.segment(X, FPS, level="repetition")
+    starts = np.array([a for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n])
+    assert np.abs(starts - truth[: len(starts)]).min() >= 0.25 * FPS
+
+
 def test_the_level_switch_comes_from_the_cache_and_equals_segmenting_again():
     X, _, _ = cycles(TRIANGLE, 5)
     seg = core.segment(X, FPS)

@@ -249,8 +249,7 @@ def _across(Y: np.ndarray, mirrored: np.ndarray | None, cut: int, found: periods
     step = max(1, round(fps / periods.RATE_HZ))
     period = round(found.rows)
     other = mirrored if (found.mirrored and mirrored is not None) else Y
-    near = Y[max(0, cut - period) : cut + period]  # a period either side: how far unrelated poses lie here
-    base = np.sqrt(2 * np.mean(np.sum((near - near.mean(axis=0)) ** 2, axis=1)))
+    base = periods.unrelated(Y[max(0, cut - period) : cut + period])  # a period either side of the cut
     if base <= 0:
         return 0.0
     best = np.inf

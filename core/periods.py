@@ -65,6 +65,12 @@ class Period:
     mirrored: bool
 
 
+def unrelated(Y: np.ndarray) -> float:
+    """How far apart two unrelated poses of ``Y`` lie: the root-mean-square distance between two of its rows
+    drawn at random, the square root of twice their mean squared distance from the mean pose."""
+    return float(np.sqrt(2 * np.mean(np.sum((Y - Y.mean(axis=0)) ** 2, axis=1))))
+
+
 def _unlike(A: np.ndarray, B: np.ndarray, most: int) -> np.ndarray:
     """``unlike`` at lags 1..``most`` (samples; 0: at lag 0 alone): poses ``A`` against ``B`` (``A`` or its
     mirror) a lag later.  Every lag at once: the mean square distance over the rows a lag apart is their
@@ -142,7 +148,7 @@ def starts(Y: np.ndarray, mirrored: np.ndarray | None, found: Period, rows: np.n
     other = mirrored if (found.mirrored and mirrored is not None) else Y
     last = len(Y) - 1
     ahead = np.arange(0, period, step)  # the moments of a period compared
-    base = np.sqrt(2 * np.mean(np.sum((Y[::step] - Y[::step].mean(axis=0)) ** 2, axis=1)))  # unrelated poses
+    base = unrelated(Y[::step])
 
     def unlike(t: int, lags: np.ndarray, sign: int) -> np.ndarray:
         """How unlike the period from ``t`` is the one from ``t + sign * lag``, for each lag (the other side's),

@@ -567,13 +567,18 @@ WALKS = {"12_01": ("LeftFoot", "RightFoot"), "131_01": ("LeftAnkle", "RightAnkle
          "131_02": ("LeftAnkle", "RightAnkle")}  # fmt: skip
 
 
+def _down(height: np.ndarray) -> np.ndarray:
+    """Per row, whether a foot is down: within a fifth of its range above its lowest (its 95th percentile)."""
+    return height < height.min() + 0.2 * (np.percentile(height, 95) - height.min())
+
+
 def foot_contacts(height: np.ndarray, fps: float) -> np.ndarray:
     """Rows where the foot comes down: the start of each run, 0.1 s or longer, of the foot low (within a fifth
     of its range above its lowest) and slow (under a third of its 90th-percentile speed); a run starting
     within 0.4 s of the previous one's start is the same step."""
     from mocapseg.core.baselines import runs
 
-    low = height < height.min() + 0.2 * (np.percentile(height, 95) - height.min())
+    low = _down(height)
     speed_ = np.abs(np.gradient(height)) * fps
     slow = speed_ < np.percentile(speed_, 90) / 3
     out: list[int] = []
@@ -686,6 +691,22 @@ def gait_table() -> str:
                 found_reps = int((seg.repetitions > 0).sum())
         cycles = sum(len(r) - 1 for r in runs)
         rows.append(f"| {name} | {what} | {cycles} | {found_reps} | " + " | ".join(cells) + " |")
+    return "\n".join(rows)
+
+
+def ground_table() -> str:
+    """Per take of jumps: the jumps the feet give, the repetitions found, and where each repetition starts: with
+    both feet down, with one, or in the air (the feet's heights from the BVH, :func:`_down`)."""
+    rows = ["| take | jumps (feet) | repetitions found | starting with both feet down | with one foot down | "
+            "in the air | their first frames |", "|---|---:|---:|---:|---:|---:|---|"]  # fmt: skip
+    for name, feet in JUMPS.items():
+        X, fps, height = _take(name, feet)
+        runs = jumps(name)[2]
+        seg = core.segment(X, fps, level="repetition", heading=ROOT, mirror=mirror_of(name))
+        starts = np.array([a for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n], dtype=np.int64)
+        down = np.sum([_down(height[f])[starts] for f in feet], axis=0) if starts.size else np.zeros(0)
+        rows.append(f"| {name} | {sum(len(r) for r in runs)} | {len(starts)} | {int((down == 2).sum())} | "
+                    f"{int((down == 1).sum())} | {int((down == 0).sum())} | {', '.join(map(str, starts.tolist()))} |")
     return "\n".join(rows)
 
 

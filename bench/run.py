@@ -340,6 +340,7 @@ def main() -> None:
     period_cover = periods.coverage_table()
     period_return = periods.return_table()
     walks = repetitions.gait_table()
+    ground = repetitions.ground_table()
     task = repetitions.task_table()
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
@@ -541,6 +542,10 @@ is where the left foot comes down, and for the jumps where both feet come down w
 positions); scored inside each run of cycles, phase-free, at a quarter of the median cycle.
 
 {walks}
+
+Where each repetition of the jumps starts: a foot is down within a fifth of its range above its lowest.
+
+{ground}
 
 **A real task repeated**: one person's pick-and-place recordings end to end (each joined to the next by a
 {repetitions.BRIDGE}-frame move from its last pose to the next one's first), so each recording is one

@@ -580,3 +580,23 @@ def test_kinds_do_not_change_with_the_body_s_heading_within_a_take(tmp_path):
     # and the gait cycles of both halves are one kind of repetition
     reps = core.segment(X, take.fps, heading=range(4), level="repetition")
     assert reps.repetition_count >= 4 and len(set(reps.kinds[reps.repetitions > 0].tolist())) == 1
+
+
+def test_the_ten_forward_jumps_of_01_01_are_ten_repetitions_each_starting_with_a_foot_on_the_ground():
+    # counted by foot height: runs of 4, 3 and 3 jumps, with turns between; read as the add-on reads it (the
+    # kinds without the root's rotation, the mirror from the bones' names), every repetition starts where a
+    # foot is down (within a fifth of its range above its lowest), none in the air
+    from mocapseg.dev import kinematics
+
+    path = DATA / "01_01.bvh"
+    take = bvh.read(path)
+    X = features.stack(take.bones())[1:]  # the first frame is the reference pose
+    seg = core.segment(X, take.fps, level="repetition", heading=range(4),
+                       mirror=core.mirror.of_columns(take.columns()))  # fmt: skip
+    starts = np.array([a for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n])
+    assert len(starts) == 10
+    feet, _ = kinematics.positions(path, ("LeftFoot", "RightFoot"))
+    heights = [feet[f][1:, 1] for f in feet]
+    left, right = (h < h.min() + 0.2 * (np.percentile(h, 95) - h.min()) for h in heights)
+    assert (left | right)[starts].all()
+    assert (left & right)[starts].sum() >= 9  # at the tenth, coming out of a turn, the right foot lifts

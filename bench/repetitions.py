@@ -567,18 +567,14 @@ WALKS = {"12_01": ("LeftFoot", "RightFoot"), "131_01": ("LeftAnkle", "RightAnkle
          "131_02": ("LeftAnkle", "RightAnkle")}  # fmt: skip
 
 
-def _down(height: np.ndarray) -> np.ndarray:
-    """Per row, whether a foot is down: within a fifth of its range above its lowest (its 95th percentile)."""
-    return height < height.min() + 0.2 * (np.percentile(height, 95) - height.min())
-
-
 def foot_contacts(height: np.ndarray, fps: float) -> np.ndarray:
     """Rows where the foot comes down: the start of each run, 0.1 s or longer, of the foot low (within a fifth
     of its range above its lowest) and slow (under a third of its 90th-percentile speed); a run starting
     within 0.4 s of the previous one's start is the same step."""
     from mocapseg.core.baselines import runs
+    from mocapseg.dev import kinematics
 
-    low = _down(height)
+    low = kinematics.down(height)
     speed_ = np.abs(np.gradient(height)) * fps
     slow = speed_ < np.percentile(speed_, 90) / 3
     out: list[int] = []
@@ -626,14 +622,19 @@ def jumps(name: str) -> tuple[np.ndarray, float, list[np.ndarray]]:
     """A take's features, frame rate and its runs of jumps, each the rows where a jump lands (both feet come
     down together, :data:`TOGETHER`), from the BVH; a cycle runs from one landing to the next."""
     X, fps, height = _take(name, JUMPS[name])
-    left, right = (foot_contacts(height[foot], fps) for foot in JUMPS[name])
+    return X, fps, _landings(height, fps, JUMPS[name])
+
+
+def _landings(height: dict[str, np.ndarray], fps: float, feet: tuple[str, str]) -> list[np.ndarray]:
+    """The runs of jumps (:func:`jumps`) the feet's heights give."""
+    left, right = (foot_contacts(height[foot], fps) for foot in feet)
     land: list[int] = []
     for a in left.tolist() if right.size else []:
         b = int(right[np.argmin(np.abs(right - a))])  # the right foot's nearest contact
         if abs(b - a) <= TOGETHER * fps:
             land.append(min(a, b))
     runs = np.split(np.array(land, dtype=np.int64), np.flatnonzero(np.diff(land) > RUN_GAP * fps) + 1)
-    return X, fps, [r for r in runs if len(r) >= 3]
+    return [r for r in runs if len(r) >= 3]
 
 
 def _cycles_f1(found: np.ndarray, fps: float, runs: list[np.ndarray], period: float) -> float:
@@ -696,17 +697,19 @@ def gait_table() -> str:
 
 def ground_table() -> str:
     """Per take of jumps: the jumps the feet give, the repetitions found, and where each repetition starts: with
-    both feet down, with one, or in the air (the feet's heights from the BVH, :func:`_down`)."""
+    both feet down, with one, or in the air (the feet's heights from the BVH, :func:`mocapseg.dev.kinematics.down`)."""
+    from mocapseg.dev import kinematics
+
     rows = ["| take | jumps (feet) | repetitions found | starting with both feet down | with one foot down | "
             "in the air | their first frames |", "|---|---:|---:|---:|---:|---:|---|"]  # fmt: skip
     for name, feet in JUMPS.items():
         X, fps, height = _take(name, feet)
-        runs = jumps(name)[2]
-        seg = core.segment(X, fps, level="repetition", heading=ROOT, mirror=mirror_of(name))
+        _, seg = cuts(METHODS[0], X, fps, heading=ROOT, mirror=mirror_of(name))
         starts = np.array([a for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n], dtype=np.int64)
-        down = np.sum([_down(height[f])[starts] for f in feet], axis=0) if starts.size else np.zeros(0)
-        rows.append(f"| {name} | {sum(len(r) for r in runs)} | {len(starts)} | {int((down == 2).sum())} | "
-                    f"{int((down == 1).sum())} | {int((down == 0).sum())} | {', '.join(map(str, starts.tolist()))} |")
+        down = np.sum([kinematics.down(height[f])[starts] for f in feet], axis=0) if starts.size else np.zeros(0)
+        rows.append(f"| {name} | {sum(len(r) for r in _landings(height, fps, feet))} | {len(starts)} | "
+                    f"{int((down == 2).sum())} | {int((down == 1).sum())} | {int((down == 0).sum())} | "
+                    f"{', '.join(map(str, starts.tolist()))} |")  # fmt: skip
     return "\n".join(rows)
 
 

@@ -37,3 +37,9 @@ def positions(path: str | Path, names: tuple[str, ...]) -> tuple[dict[str, np.nd
             world_pos.append(world_pos[j.parent] + world_rot[j.parent].apply(offset))
     index = {j.name: i for i, j in enumerate(joints)}
     return {n: world_pos[index[n]] for n in names}, take.fps
+
+
+def down(height: np.ndarray) -> np.ndarray:
+    """Per frame, whether a foot at ``height`` is down: within a fifth of its range above its lowest (its range
+    up to its 95th percentile, so one high kick does not stretch it)."""
+    return height < height.min() + 0.2 * (np.percentile(height, 95) - height.min())

@@ -596,7 +596,6 @@ def test_the_ten_forward_jumps_of_01_01_are_ten_repetitions_each_starting_with_a
     starts = np.array([a for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n])
     assert len(starts) == 10
     feet, _ = kinematics.positions(path, ("LeftFoot", "RightFoot"))
-    heights = [feet[f][1:, 1] for f in feet]
-    left, right = (h < h.min() + 0.2 * (np.percentile(h, 95) - h.min()) for h in heights)
+    left, right = (kinematics.down(feet[f][1:, 1]) for f in feet)
     assert (left | right)[starts].all()
     assert (left & right)[starts].sum() >= 9  # at the tenth, coming out of a turn, the right foot lifts

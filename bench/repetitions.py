@@ -29,7 +29,8 @@ Four benchmarks:
   recordings end to end, each a repetition of the task.
 - **Gait cycles of real walks** (:func:`gait`): the truth is where the same
   foot comes down (forward kinematics of the BVH, the foot's height minima
-  while it is slow), which the method never sees; and **real jumps**
+  while it is slow), which the method never sees, and where each stride is cut
+  (:func:`stride_table`: at a foot's contact, read from any frame on); and **real jumps**
   (:func:`jumps`): where both feet come down together.
 - **Kinds against people** (:func:`kinds_table`): the adjusted Rand index
   between :func:`core.group`'s kinds and the labels' names on the
@@ -713,6 +714,47 @@ def ground_table() -> str:
     return "\n".join(rows)
 
 
+#: rows between two of the starts a walk is also read from, across its first stride (:func:`stride_table`)
+TRIM_STEP = 10
+
+
+def _stride_starts(X: np.ndarray, fps: float, name: str, skip: int = 0) -> tuple[np.ndarray, int]:
+    """The rows (of the whole take) where the repetition level cuts a repetition's start, the take read from row
+    ``skip`` on, and how many repetitions it finds."""
+    _, seg = cuts(METHODS[0], X[skip:], fps, heading=ROOT, mirror=mirror_of(name))
+    starts = [a + skip for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n and a > 0]
+    return np.array(starts, dtype=np.int64), int((seg.repetitions > 0).sum())
+
+
+def _at_contacts(starts: np.ndarray, contacts: dict[str, np.ndarray], tol: float) -> dict[str, int]:
+    """Per foot: how many of ``starts`` lie within ``tol`` rows of one of its ``contacts``."""
+    return {f: int(sum(np.abs(c - a).min() <= tol for a in starts.tolist())) for f, c in contacts.items()}
+
+
+def stride_table() -> str:
+    """Per walk: the strides the feet give, the repetitions found, and how many of the cuts where a repetition
+    starts lie within a quarter of the median stride of a contact of one foot (the foot most of them are at; a
+    stride starts where a foot comes down, :func:`foot_contacts`); and the same over the walk read from every
+    :data:`TRIM_STEP`-th row of its first stride on (the phase should not depend on where a take begins)."""
+    rows = ["| take | strides (left foot) | repetitions found | starts cut | at a foot's contact | the foot | "
+            f"their frames | read from every {TRIM_STEP}th frame of the first stride on: starts at a contact |",
+            "|---|---:|---:|---:|---:|---|---|---:|"]  # fmt: skip
+    for name, feet in WALKS.items():
+        X, fps, height = _take(name, feet)
+        contacts = {foot: foot_contacts(height[foot], fps) for foot in feet}
+        left = contacts[feet[0]]
+        tol = quarter(float(np.median(np.diff(left))), fps)
+        starts, found = _stride_starts(X, fps, name)
+        at = _at_contacts(starts, contacts, tol)
+        foot = max(feet, key=lambda f: at[f])
+        trimmed = [_stride_starts(X, fps, name, skip)[0] for skip in range(int(left[0]), int(left[1]), TRIM_STEP)]
+        hit = sum(max(_at_contacts(t, contacts, tol).values()) for t in trimmed)
+        rows.append(f"| {name} | {len(left) - 1} | {found} | {len(starts)} | {at[foot]} | "
+                    f"{foot if at[foot] else '-'} | {', '.join(map(str, starts.tolist()))} | "
+                    f"{hit} of {sum(len(t) for t in trimmed)} |")  # fmt: skip
+    return "\n".join(rows)
+
+
 #: frames of the minimum-jerk move that joins one recording's last pose to the next one's first
 BRIDGE = 30
 
@@ -858,6 +900,8 @@ def kinds_table() -> str:
 
 if __name__ == "__main__":
     print(gait_table())
+    print(ground_table())
+    print(stride_table())
     print(task_table())
     print(kinds_table())
     print(synthetic_table())

@@ -341,6 +341,7 @@ def main() -> None:
     period_return = periods.return_table()
     walks = repetitions.gait_table()
     ground = repetitions.ground_table()
+    strides = repetitions.stride_table()
     task = repetitions.task_table()
     kinds_text = repetitions.kinds_table()
     kinds_tuning = repetitions.tolerance_table()
@@ -546,6 +547,13 @@ positions); scored inside each run of cycles, phase-free, at a quarter of the me
 Where each repetition of the jumps starts: a foot is down within a fifth of its range above its lowest.
 
 {ground}
+
+Where each stride of the walks is cut: the cuts where a repetition starts (not the take's first frame), and how
+many lie within a quarter of the median stride of one foot's contacts (the foot most of them are at), with the
+walk as recorded and read from every {repetitions.TRIM_STEP}th frame of its first stride on (where a take begins
+should not move its phase).
+
+{strides}
 
 **A real task repeated**: one person's pick-and-place recordings end to end (each joined to the next by a
 {repetitions.BRIDGE}-frame move from its last pose to the next one's first), so each recording is one

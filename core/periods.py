@@ -75,9 +75,9 @@ def _unlike(A: np.ndarray, B: np.ndarray, most: int) -> np.ndarray:
     """``unlike`` at lags 1..``most`` (samples; 0: at lag 0 alone): poses ``A`` against ``B`` (``A`` or its
     mirror) a lag later.  Every lag at once: the mean square distance over the rows a lag apart is their
     squares' sums less twice their cross-correlation (one FFT each), not a pass over the rows per lag."""
+    base = unrelated(A)
     mean = A.mean(axis=0)
     A, B = A - mean, B - mean  # distances do not move; the sums of squares stay small
-    base = np.sqrt(2 * np.mean(np.sum(A**2, axis=1)))
     if base <= 0:
         return np.ones(max(most, 1))
     if most == 0:

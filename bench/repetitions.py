@@ -718,10 +718,11 @@ def ground_table() -> str:
 TRIM_STEP = 10
 
 
-def _stride_starts(X: np.ndarray, fps: float, name: str, skip: int = 0) -> tuple[np.ndarray, int]:
+def _stride_starts(X: np.ndarray, fps: float, mirror: tuple[np.ndarray, np.ndarray] | None,
+                   skip: int = 0) -> tuple[np.ndarray, int]:  # fmt: skip
     """The rows (of the whole take) where the repetition level cuts a repetition's start, the take read from row
-    ``skip`` on, and how many repetitions it finds."""
-    _, seg = cuts(METHODS[0], X[skip:], fps, heading=ROOT, mirror=mirror_of(name))
+    ``skip`` on (``mirror``: its columns' :func:`mirror_of`), and how many repetitions it finds."""
+    _, seg = cuts(METHODS[0], X[skip:], fps, heading=ROOT, mirror=mirror)
     starts = [a + skip for (a, _), n in zip(seg.segments, seg.repetitions, strict=True) if n and a > 0]
     return np.array(starts, dtype=np.int64), int((seg.repetitions > 0).sum())
 
@@ -744,10 +745,11 @@ def stride_table() -> str:
         contacts = {foot: foot_contacts(height[foot], fps) for foot in feet}
         left = contacts[feet[0]]
         tol = quarter(float(np.median(np.diff(left))), fps)
-        starts, found = _stride_starts(X, fps, name)
+        mirror = mirror_of(name)  # read from the BVH once, not once a reading
+        starts, found = _stride_starts(X, fps, mirror)
         at = _at_contacts(starts, contacts, tol)
         foot = max(feet, key=lambda f: at[f])
-        trimmed = [_stride_starts(X, fps, name, skip)[0] for skip in range(int(left[0]), int(left[1]), TRIM_STEP)]
+        trimmed = [_stride_starts(X, fps, mirror, skip)[0] for skip in range(int(left[0]), int(left[1]), TRIM_STEP)]
         hit = sum(max(_at_contacts(t, contacts, tol).values()) for t in trimmed)
         rows.append(f"| {name} | {len(left) - 1} | {found} | {len(starts)} | {at[foot]} | "
                     f"{foot if at[foot] else '-'} | {', '.join(map(str, starts.tolist()))} | "
